@@ -1,0 +1,6 @@
+add_subdirectory(config)
+add_subdirectory(math)
+add_subdirectory(control)
+add_subdirectory(mission)
+add_subdirectory(dds)
+add_subdirectory(mcap)

@@ -1,0 +1,1 @@
+# services are added here as they land

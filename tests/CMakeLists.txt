@@ -1,0 +1,6 @@
+add_subdirectory(unit)
+add_subdirectory(dds)
+add_subdirectory(launcher)
+add_subdirectory(plot)
+add_subdirectory(mcap)
+add_subdirectory(integration)

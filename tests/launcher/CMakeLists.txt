@@ -1,0 +1,1 @@
+# owned by its component; filled in by its author

@@ -1,0 +1,3 @@
+add_subdirectory(plot)
+add_subdirectory(reproduce)
+add_subdirectory(launcher)
