@@ -1,0 +1,10 @@
+add_executable(pf_core_tests
+  quaternion_test.cpp
+  pbc_law_test.cpp
+  dynamics_test.cpp
+  passivity_test.cpp
+  closed_loop_test.cpp
+  config_test.cpp
+  mission_test.cpp)
+target_link_libraries(pf_core_tests PRIVATE pf_sim GTest::gtest_main pf_warnings)
+gtest_discover_tests(pf_core_tests PROPERTIES LABELS unit)
