@@ -7,6 +7,7 @@
 #include <iostream>
 #include <numbers>
 #include <optional>
+#include <unistd.h>
 
 #include "config/yaml_config.hpp"
 #include "plot/flight_plots.hpp"
@@ -65,20 +66,21 @@ int run(int argc, char** argv) {
     std::filesystem::create_directories(plots_dir);
     csv_path = (std::filesystem::path(plots_dir) / "flight.csv").string();
   }
+  const bool show_progress = seeds > 1 && isatty(STDERR_FILENO);
   std::vector<pf::sim::ClosedLoopResult> runs;
   std::vector<uint64_t> seed_list;
   for (int i = 0; i < seeds; ++i) {
     config.seed = first_seed + static_cast<uint64_t>(i);
     std::optional<pf::sim::FlightCsvWriter> csv;
     if (i == 0 && !csv_path.empty()) csv.emplace(csv_path);
-    if (seeds > 1) std::fprintf(stderr, "\rpf-reproduce: seed %d/%d", i + 1, seeds);
+    if (show_progress) std::fprintf(stderr, "\rpf-reproduce: seed %d/%d", i + 1, seeds);
     runs.push_back(pf::sim::run_closed_loop(config, mission, [&](const pf::sim::StepRecord& r) {
       if (csv) csv->write(r);
     }));
     seed_list.push_back(config.seed);
     if (runs.back().diverged) break;
   }
-  if (seeds > 1) std::fprintf(stderr, "\n");
+  if (show_progress) std::fprintf(stderr, "\n");
 
   const pf::reproduce::RunDescription description{config.profile.name, att_hz, pos_hz, noise_name, config.duration_s};
   const auto stats = pf::reproduce::aggregate(runs, seed_list);
