@@ -1,0 +1,42 @@
+// Data model of a launch file, as read (before ${var} expansion and path resolution).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pf::launch {
+
+// Every string that may contain ${var} keeps the key path it came from, so an
+// unknown variable can be reported as e.g. "processes[2].args[1]".
+struct SourcedString {
+  std::string text;
+  std::string key_path;
+  int line = 0;  // 1-based line in the launch file; 0 when unknown
+};
+
+struct ProcessSpec {
+  std::string name;
+  SourcedString exec;
+  std::vector<SourcedString> args;
+  std::optional<SourcedString> config;
+  bool required = false;
+  bool respawn = false;
+  int respawn_max = 3;
+  std::vector<std::pair<std::string, SourcedString>> env;  // declared order is kept
+  double stop_timeout_s = 5.0;
+  bool pass_common = true;
+};
+
+struct LaunchSpec {
+  std::string file;       // path of the launch file as given
+  std::string directory;  // absolute directory containing the launch file
+  std::string name;
+  int domain = 0;
+  std::optional<long long> vehicle;
+  std::map<std::string, std::string> vars;
+  std::vector<ProcessSpec> processes;
+};
+
+}  // namespace pf::launch

@@ -1,0 +1,147 @@
+#include "resolved_process.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "launch_error.hpp"
+#include "substitution.hpp"
+
+namespace pf::launch {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_executable_file(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && ::access(path.c_str(), X_OK) == 0;
+}
+
+std::string normalized(const fs::path& path) { return path.lexically_normal().string(); }
+
+std::string resolve_exec(const std::string& exec, const LaunchSpec& spec, const ResolveOptions& options,
+                         const SourcedString& source) {
+  std::vector<fs::path> candidates;
+  std::string looked_in;
+  if (exec.find('/') != std::string::npos) {
+    const fs::path path(exec);
+    if (path.is_absolute()) {
+      candidates.push_back(path);
+      looked_in = "that absolute path";
+    } else {
+      candidates.push_back(fs::path(spec.directory) / path);
+      candidates.push_back(fs::path(options.root_dir) / path);
+      looked_in = spec.directory + " and " + options.root_dir;
+    }
+  } else {
+    // The launcher's own directory wins over PATH so a build tree never picks up an installed copy.
+    candidates.push_back(fs::path(options.launcher_dir) / exec);
+    looked_in = options.launcher_dir + " and PATH";
+    if (const char* path_env = std::getenv("PATH")) {
+      std::string entries = path_env;
+      std::size_t start = 0;
+      while (start <= entries.size()) {
+        const std::size_t end = entries.find(':', start);
+        std::string dir = entries.substr(start, end == std::string::npos ? std::string::npos : end - start);
+        if (dir.empty()) dir = ".";
+        candidates.push_back(fs::path(dir) / exec);
+        if (end == std::string::npos) break;
+        start = end + 1;
+      }
+    }
+  }
+  for (const auto& candidate : candidates) {
+    if (is_executable_file(candidate)) {
+      std::error_code ec;
+      const fs::path absolute = fs::absolute(candidate, ec);
+      return normalized(ec ? candidate : absolute);
+    }
+  }
+  throw LaunchFileError(spec.file, source.line, source.key_path,
+                        "cannot find executable '" + exec + "' (looked in " + looked_in + ")");
+}
+
+std::string resolve_config(const std::string& config, const LaunchSpec& spec, const ResolveOptions& options,
+                           const SourcedString& source) {
+  const fs::path path(config);
+  std::vector<fs::path> candidates;
+  if (path.is_absolute()) {
+    candidates.push_back(path);
+  } else {
+    candidates.push_back(fs::path(spec.directory) / path);
+    candidates.push_back(fs::path(options.root_dir) / path);
+  }
+  for (const auto& candidate : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) return normalized(candidate);
+  }
+  std::string looked;
+  for (const auto& candidate : candidates) looked += (looked.empty() ? "" : ", ") + normalized(candidate);
+  throw LaunchFileError(spec.file, source.line, source.key_path, "config file not found (looked for " + looked + ")");
+}
+
+}  // namespace
+
+std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const ResolveOptions& options) {
+  std::map<std::string, std::string> vars = spec.vars;
+  for (const auto& [key, value] : options.var_overrides) vars[key] = value;
+  const int domain = options.domain_override.value_or(spec.domain);
+
+  std::vector<ResolvedProcess> resolved;
+  for (const ProcessSpec& process : spec.processes) {
+    ResolvedProcess out;
+    out.name = process.name;
+    out.required = process.required;
+    out.respawn = process.respawn;
+    out.respawn_max = process.respawn_max;
+    out.stop_timeout_s = process.stop_timeout_s;
+
+    const std::string exec = expand_vars(process.exec, vars, spec.file);
+    out.exec_path = resolve_exec(exec, spec, options, process.exec);
+    out.argv.push_back(out.exec_path);
+    for (const auto& arg : process.args) out.argv.push_back(expand_vars(arg, vars, spec.file));
+    // Common arguments go last: a leading "--domain" would be taken as an option by
+    // wrappers such as "sh -c SCRIPT", while trailing ones are harmless extras.
+    if (process.config) {
+      const std::string config = expand_vars(*process.config, vars, spec.file);
+      out.argv.push_back("--config");
+      out.argv.push_back(resolve_config(config, spec, options, *process.config));
+    }
+    if (process.pass_common) {
+      out.argv.push_back("--domain");
+      out.argv.push_back(std::to_string(domain));
+      if (spec.vehicle) {
+        out.argv.push_back("--vehicle");
+        out.argv.push_back(std::to_string(*spec.vehicle));
+      }
+    }
+    for (const auto& [key, value] : process.env) out.env.emplace_back(key, expand_vars(value, vars, spec.file));
+    resolved.push_back(std::move(out));
+  }
+  return resolved;
+}
+
+std::string shell_command_line(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const auto& arg : argv) {
+    if (!line.empty()) line += ' ';
+    const bool plain = !arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                             "0123456789_-+=/.,:@%") == std::string::npos;
+    if (plain) {
+      line += arg;
+      continue;
+    }
+    line += '\'';
+    for (const char c : arg) {
+      if (c == '\'')
+        line += "'\\''";
+      else
+        line += c;
+    }
+    line += '\'';
+  }
+  return line;
+}
+
+}  // namespace pf::launch
