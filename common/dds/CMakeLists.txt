@@ -1,1 +1,24 @@
-# owned by its component; filled in by its author
+# DDS layer (pf_dds) and the service skeleton (pf_app). Headers are included as "dds/<name>.hpp",
+# so the include root is common/.
+add_library(pf_dds STATIC
+  locators.cpp
+  spdp_capture.cpp
+  participant.cpp
+  profiles.cpp
+  stop_signal.cpp)
+target_include_directories(pf_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(pf_dds
+  PUBLIC pf_idl fastrtps fastcdr
+  PRIVATE spdlog::spdlog pf_warnings)
+# Profiles are read from the source tree (no install step); PF_DDS_PROFILES overrides at run time.
+target_compile_definitions(pf_dds PRIVATE
+  PF_DDS_PROFILES_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/profiles.xml")
+
+add_library(pf_app STATIC
+  guarded_main.cpp
+  health.cpp
+  logging.cpp
+  options.cpp)
+target_link_libraries(pf_app
+  PUBLIC pf_dds CLI11::CLI11 spdlog::spdlog
+  PRIVATE pf_warnings)

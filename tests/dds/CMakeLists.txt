@@ -1,1 +1,16 @@
-# owned by its component; filled in by its author
+add_executable(pf_dds_tests
+  main.cpp
+  dds_test_support.cpp
+  app_test.cpp
+  environment_test.cpp
+  idl_test.cpp
+  locators_test.cpp
+  profiles_test.cpp
+  pubsub_test.cpp
+  spdp_capture_test.cpp
+  stop_signal_test.cpp)
+target_link_libraries(pf_dds_tests PRIVATE pf_app pf_dds GTest::gtest pf_warnings)
+# Each test picks its own DDS domain (100..119), so ctest may run them in parallel.
+gtest_discover_tests(pf_dds_tests
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES LABELS dds TIMEOUT 120)

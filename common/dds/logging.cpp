@@ -1,0 +1,66 @@
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+
+#include <fastdds/dds/log/Log.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "dds/app.hpp"
+
+namespace pf::dds {
+namespace {
+
+using eprosima::fastdds::dds::Log;
+
+spdlog::level::level_enum parse_level(const std::string& level) {
+    if (level == "trace") return spdlog::level::trace;
+    if (level == "debug") return spdlog::level::debug;
+    if (level == "info") return spdlog::level::info;
+    if (level == "warn") return spdlog::level::warn;
+    if (level == "error") return spdlog::level::err;
+    throw std::invalid_argument("unknown log level '" + level + "' (trace|debug|info|warn|error)");
+}
+
+// Runs on Fast DDS's logging thread; the logger is captured so it outlives spdlog's registry.
+class SpdlogConsumer final : public eprosima::fastdds::dds::LogConsumer {
+public:
+    explicit SpdlogConsumer(std::shared_ptr<spdlog::logger> logger) : logger_(std::move(logger)) {}
+
+    void Consume(const Log::Entry& entry) override {
+        std::string message = entry.message;
+        std::replace(message.begin(), message.end(), '\n', ' ');  // one event, one line
+        logger_->log(to_spdlog(entry.kind), "fastdds [{}] {}",
+                     entry.context.category ? entry.context.category : "", message);
+    }
+
+private:
+    static spdlog::level::level_enum to_spdlog(Log::Kind kind) {
+        switch (kind) {
+            case Log::Kind::Error: return spdlog::level::err;
+            case Log::Kind::Warning: return spdlog::level::warn;
+            default: return spdlog::level::debug;
+        }
+    }
+
+    std::shared_ptr<spdlog::logger> logger_;
+};
+
+}  // namespace
+
+void setup_logging(const std::string& process_name, const std::string& level) {
+    const auto spd_level = parse_level(level);
+    auto logger = std::make_shared<spdlog::logger>(
+        process_name, std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+    logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %n[%P] %^%l%$: %v");
+    logger->set_level(spd_level);
+    logger->flush_on(spdlog::level::warn);
+    spdlog::set_default_logger(logger);
+
+    Log::ClearConsumers();
+    Log::RegisterConsumer(std::make_unique<SpdlogConsumer>(logger));
+    // Fast DDS info messages exist only in its debug builds; warnings are worth seeing always.
+    Log::SetVerbosity(spd_level <= spdlog::level::debug ? Log::Kind::Info : Log::Kind::Warning);
+}
+
+}  // namespace pf::dds

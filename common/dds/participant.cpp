@@ -1,0 +1,181 @@
+#include "dds/participant.hpp"
+
+#include <algorithm>
+#include <iterator>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <spdlog/spdlog.h>
+
+#include "dds/locators.hpp"
+#include "dds/spdp_capture.hpp"
+
+namespace pf::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace detail {
+
+void MatchCounter::update(int current) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        current_ = current;
+    }
+    changed_.notify_all();
+}
+
+int MatchCounter::current() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return current_;
+}
+
+bool MatchCounter::wait_for(int n, std::chrono::milliseconds timeout) const {
+    // Taking the mutex before notifying means a stop between the predicate check and the
+    // wait cannot be lost.
+    StopSignal::WakeGuard wake([this] {
+        std::lock_guard<std::mutex> lock(mutex_);
+        changed_.notify_all();
+    });
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, timeout, [&] { return current_ >= n || StopSignal::requested(); });
+    return !StopSignal::requested() && current_ >= n;
+}
+
+void WriterState::on_publication_matched(fdds::DataWriter*,
+                                         const fdds::PublicationMatchedStatus& status) {
+    matches.update(status.current_count);
+}
+
+bool WriterState::write(const void* sample) {
+    fdds::DataWriter* w = writer.load();
+    // DataWriter::write takes a non-const pointer but only reads the sample.
+    return w != nullptr && w->write(const_cast<void*>(sample));
+}
+
+void log_callback_failure(const std::string& topic, const char* what) {
+    spdlog::error("reader callback for topic {} failed: {}", topic, what);
+}
+
+}  // namespace detail
+
+namespace {
+
+constexpr std::uint32_t kMaxDomain = 232;  // highest domain whose RTPS ports fit in 16 bits
+
+}  // namespace
+
+Participant::Participant(std::uint32_t domain, std::string node_name, std::string profile)
+    : domain_(domain), node_name_(std::move(node_name)), profile_(std::move(profile)) {
+    if (domain_ > kMaxDomain) {
+        throw DdsError("DDS domain " + std::to_string(domain_) + " out of range 0.." +
+                       std::to_string(kMaxDomain));
+    }
+    ensure_profiles_loaded();
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    fdds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(profile_, qos) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("unknown DDS participant profile '" + profile_ + "' in " + profiles_path());
+    }
+    qos.name(node_name_);
+    participant_ = factory->create_participant(domain_, qos);
+    if (participant_ == nullptr) {
+        throw DdsError("cannot create DDS participant '" + node_name_ + "' on domain " +
+                       std::to_string(domain_) + " with profile '" + profile_ + "'");
+    }
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (publisher_ == nullptr || subscriber_ == nullptr) {
+        participant_->delete_contained_entities();
+        factory->delete_participant(participant_);
+        throw DdsError("cannot create DDS publisher/subscriber for participant '" + node_name_ + "'");
+    }
+}
+
+Participant::~Participant() {
+    for (auto& endpoint : endpoints_) {
+        if (auto* writer_state = dynamic_cast<detail::WriterState*>(endpoint.get())) {
+            writer_state->writer.store(nullptr);
+        }
+    }
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    // endpoints_ (the listeners) die only now, after every DDS thread of this participant stopped.
+}
+
+fdds::Topic* Participant::topic_for(const std::string& topic, fdds::TypeSupport type) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string type_name = type.get_type_name();
+    if (auto it = topics_.find(topic); it != topics_.end()) {
+        if (it->second->get_type_name() != type_name) {
+            throw DdsError("DDS topic " + topic + " already has type " +
+                           it->second->get_type_name() + ", not " + type_name);
+        }
+        return it->second;
+    }
+    if (!participant_->find_type(type_name).empty()) {
+        // already registered by an earlier topic of the same type
+    } else if (participant_->register_type(type) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("cannot register DDS type " + type_name);
+    }
+    fdds::Topic* created = participant_->create_topic(topic, type_name, fdds::TOPIC_QOS_DEFAULT);
+    if (created == nullptr) {
+        throw DdsError("cannot create DDS topic " + topic + " of type " + type_name);
+    }
+    topics_.emplace(topic, created);
+    return created;
+}
+
+// The profile is looked up before the topic exists, so an unknown name leaves nothing behind.
+fdds::DataWriter* Participant::create_writer(const std::string& name, fdds::TypeSupport type,
+                                             fdds::DataWriterListener* listener) {
+    fdds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("unknown topic " + name + ": no data_writer profile of that name in " +
+                       profiles_path());
+    }
+    fdds::Topic* topic = topic_for(name, std::move(type));
+    fdds::DataWriter* writer =
+        publisher_->create_datawriter(topic, qos, listener, fdds::StatusMask::publication_matched());
+    if (writer == nullptr) {
+        throw DdsError("cannot create DDS writer for topic " + name + " (inconsistent QoS in profile)");
+    }
+    return writer;
+}
+
+void Participant::create_reader(const std::string& name, fdds::TypeSupport type,
+                                fdds::DataReaderListener* listener) {
+    fdds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("unknown topic " + name + ": no data_reader profile of that name in " +
+                       profiles_path());
+    }
+    fdds::Topic* topic = topic_for(name, std::move(type));
+    const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
+    if (subscriber_->create_datareader(topic, qos, listener, mask) == nullptr) {
+        throw DdsError("cannot create DDS reader for topic " + name + " (inconsistent QoS in profile)");
+    }
+}
+
+void Participant::keep(std::shared_ptr<detail::EndpointState> state) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    endpoints_.push_back(std::move(state));
+}
+
+std::vector<std::string> Participant::announced_locators() const {
+    // Read from the wire rather than from a discovering peer: a receiver drops locators it could
+    // not use itself (a whitelisted UDP transport drops foreign addresses, an SHM-capable peer on
+    // the same host drops UDP ones), which would hide exactly what this check is for.
+    detail::GuidPrefix prefix{};
+    const auto& guid_prefix = participant_->guid().guidPrefix;
+    std::copy(std::begin(guid_prefix.value), std::end(guid_prefix.value), prefix.begin());
+    const detail::SpdpLocators wire =
+        detail::capture_spdp_locators(domain_, prefix, std::chrono::seconds(10));
+    std::vector<std::string> out;
+    for (const auto* list : {&wire.metatraffic_unicast, &wire.metatraffic_multicast,
+                             &wire.default_unicast, &wire.default_multicast}) {
+        for (const auto& locator : *list) out.push_back(locator_to_string(locator));
+    }
+    return out;
+}
+
+}  // namespace pf::dds

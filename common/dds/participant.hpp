@@ -1,0 +1,197 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "dds/error.hpp"
+#include "dds/match_counter.hpp"
+#include "dds/profiles.hpp"
+#include "dds/stop_signal.hpp"
+
+namespace pf::dds {
+
+class Participant;
+
+namespace detail {
+
+// Shared between a handle and its Participant, so a handle that outlives the Participant is
+// harmless (write() returns false) instead of dangling.
+struct EndpointState {
+    virtual ~EndpointState() = default;
+    std::string topic;
+    MatchCounter matches;
+};
+
+class WriterState final : public EndpointState,
+                          public eprosima::fastdds::dds::DataWriterListener {
+public:
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& status) override;
+    bool write(const void* sample);
+
+    std::atomic<eprosima::fastdds::dds::DataWriter*> writer{nullptr};
+};
+
+void log_callback_failure(const std::string& topic, const char* what);
+
+template <class T>
+class ReaderState final : public EndpointState,
+                          public eprosima::fastdds::dds::DataReaderListener {
+public:
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+        T sample;
+        eprosima::fastdds::dds::SampleInfo info;
+        while (reader->take_next_sample(&sample, &info) ==
+               eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+            if (!info.valid_data) continue;  // disposal / unregistration notices carry no data
+            // An escaping exception would terminate the process from a DDS thread.
+            try {
+                on_sample(sample);
+            } catch (const std::exception& e) {
+                log_callback_failure(topic, e.what());
+            } catch (...) {
+                log_callback_failure(topic, "unknown exception");
+            }
+        }
+    }
+
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+        matches.update(status.current_count);
+    }
+
+    std::function<void(const T&)> on_sample;
+};
+
+}  // namespace detail
+
+// Small movable handle; the Participant that made it owns the DDS entity.
+template <class T>
+class Writer {
+public:
+    Writer() = default;
+
+    // False when the handle is empty, its Participant is gone, or DDS refused the sample.
+    bool write(const T& sample) { return state_ && state_->write(&sample); }
+    int matched() const { return state_ ? state_->matches.current() : 0; }
+    // True once at least n readers matched; false on timeout or StopSignal::requested().
+    bool wait_for_matched(int n, std::chrono::milliseconds timeout) const {
+        return state_ && state_->matches.wait_for(n, timeout);
+    }
+    const std::string& topic() const { return state_->topic; }
+    explicit operator bool() const { return state_ != nullptr; }
+
+private:
+    friend class Participant;
+    explicit Writer(std::shared_ptr<detail::WriterState> state) : state_(std::move(state)) {}
+    std::shared_ptr<detail::WriterState> state_;
+};
+
+template <class T>
+class Reader {
+public:
+    Reader() = default;
+
+    int matched() const { return state_ ? state_->matches.current() : 0; }
+    // True once at least n writers matched; false on timeout or StopSignal::requested().
+    bool wait_for_matched(int n, std::chrono::milliseconds timeout) const {
+        return state_ && state_->matches.wait_for(n, timeout);
+    }
+    const std::string& topic() const { return state_->topic; }
+    explicit operator bool() const { return state_ != nullptr; }
+
+private:
+    friend class Participant;
+    explicit Reader(std::shared_ptr<detail::ReaderState<T>> state) : state_(std::move(state)) {}
+    std::shared_ptr<detail::ReaderState<T>> state_;
+};
+
+// One DomainParticipant with one publisher and one subscriber. Owns every topic, writer and
+// reader it creates and deletes them (and itself) in its destructor. Reader callbacks run on DDS
+// threads until then, so whatever they capture must outlive the Participant.
+class Participant {
+public:
+    // Loads the project profiles (ensure_profiles_loaded) and creates the participant from
+    // `profile`. Throws DdsError on a bad domain (valid: 0..232), profile or environment.
+    Participant(std::uint32_t domain, std::string node_name,
+                std::string profile = kDefaultParticipantProfile);
+    ~Participant();
+    Participant(const Participant&) = delete;
+    Participant& operator=(const Participant&) = delete;
+
+    // QoS comes from the data_writer profile named exactly `topic`; unknown topic -> DdsError.
+    template <class PubSubType>
+    Writer<typename PubSubType::type> make_writer(const std::string& topic) {
+        auto state = std::make_shared<detail::WriterState>();
+        state->topic = topic;
+        state->writer.store(
+            create_writer(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()), state.get()));
+        keep(state);
+        return Writer<typename PubSubType::type>(std::move(state));
+    }
+
+    // QoS comes from the data_reader profile named exactly `topic`; unknown topic -> DdsError.
+    // `on_sample` runs on a DDS listener thread for every valid sample, in arrival order.
+    template <class PubSubType>
+    Reader<typename PubSubType::type> make_reader(
+        const std::string& topic, std::function<void(const typename PubSubType::type&)> on_sample) {
+        auto state = std::make_shared<detail::ReaderState<typename PubSubType::type>>();
+        state->topic = topic;
+        state->on_sample = std::move(on_sample);
+        create_reader(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()), state.get());
+        keep(state);
+        return Reader<typename PubSubType::type>(std::move(state));
+    }
+
+    // Locators this participant announces in SPDP (metatraffic, then default; unicast before
+    // multicast), e.g. "UDPv4:127.0.0.1:7412", "SHM:7413", read from one of its announcements
+    // on the wire: binds a free SPDP port of the domain on 127.0.0.1 and waits for the next
+    // periodic announcement (every 0.5 s; throws DdsError after 10 s). For diagnostics and tests.
+    std::vector<std::string> announced_locators() const;
+
+    std::uint32_t domain() const { return domain_; }
+    const std::string& node_name() const { return node_name_; }
+    // Escape hatch for what this wrapper does not cover; do not delete what it returns.
+    eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
+
+private:
+    eprosima::fastdds::dds::Topic* topic_for(const std::string& topic,
+                                             eprosima::fastdds::dds::TypeSupport type);
+    eprosima::fastdds::dds::DataWriter* create_writer(const std::string& topic,
+                                                      eprosima::fastdds::dds::TypeSupport type,
+                                                      eprosima::fastdds::dds::DataWriterListener* listener);
+    void create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
+                       eprosima::fastdds::dds::DataReaderListener* listener);
+    void keep(std::shared_ptr<detail::EndpointState> state);
+
+    std::uint32_t domain_;
+    std::string node_name_;
+    std::string profile_;
+    eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+    eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+    eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+    std::mutex mutex_;
+    std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+    std::vector<std::shared_ptr<detail::EndpointState>> endpoints_;
+};
+
+}  // namespace pf::dds

@@ -1,0 +1,466 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  passiflight Fast DDS 2.9 profiles. Loaded once per process by pf::dds::ensure_profiles_loaded()
+  (path baked in at build time, override with PF_DDS_PROFILES). Never set useBuiltinTransports to
+  true here: the builtin UDPv4 transport binds every interface and joins SPDP multicast.
+
+  Participants: loopback UDPv4 for discovery (unicast only, initial peer 127.0.0.1) and SHM for
+  user data. defaultUnicastLocatorList stays empty on pf_shm because 2.9 XML has no SHM locator
+  element; Fast DDS then announces one SHM locator and the whitelisted 127.0.0.1 locator.
+
+  Endpoints: one data_writer and one data_reader profile per topic, named exactly like the topic.
+  Every endpoint states data_sharing OFF (all passiflight types are keyed, which 2.9 never shares,
+  but saying so keeps the choice visible) and SYNCHRONOUS publish mode (write() returns after the
+  sample reached the transport; no extra thread per writer).
+-->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>pf_udp_lo</transport_id>
+      <type>UDPv4</type>
+      <interfaceWhiteList>
+        <address>127.0.0.1</address>
+      </interfaceWhiteList>
+      <!-- default 4: the 5th participant on the host would never receive SPDP; services + tools exceed 4 -->
+      <maxInitialPeersRange>32</maxInitialPeersRange>
+    </transport_descriptor>
+    <transport_descriptor>
+      <transport_id>pf_shm</transport_id>
+      <type>SHM</type>
+      <segment_size>2097152</segment_size>
+      <port_queue_capacity>512</port_queue_capacity>
+    </transport_descriptor>
+  </transport_descriptors>
+
+  <!-- Default for every passiflight participant: discovery on 127.0.0.1, user data over SHM.
+       Marked default so even a participant created with PARTICIPANT_QOS_DEFAULT stays on loopback. -->
+  <participant profile_name="pf_shm" is_default_profile="true">
+    <rtps>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <userTransports>
+        <transport_id>pf_shm</transport_id>
+        <transport_id>pf_udp_lo</transport_id>
+      </userTransports>
+      <builtin>
+        <discovery_config>
+          <discoveryProtocol>SIMPLE</discoveryProtocol>
+          <leaseDuration><sec>5</sec></leaseDuration>
+          <!-- a missed first SPDP reply otherwise delays matching by a full period (3 s default) -->
+          <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+        </discovery_config>
+        <metatrafficUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+    </rtps>
+  </participant>
+
+  <!-- Same discovery, user data over UDPv4 127.0.0.1 only: for packet captures on lo. -->
+  <participant profile_name="pf_udp">
+    <rtps>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <userTransports>
+        <transport_id>pf_udp_lo</transport_id>
+      </userTransports>
+      <builtin>
+        <discovery_config>
+          <discoveryProtocol>SIMPLE</discoveryProtocol>
+          <leaseDuration><sec>5</sec></leaseDuration>
+          <!-- a missed first SPDP reply otherwise delays matching by a full period (3 s default) -->
+          <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+        </discovery_config>
+        <metatrafficUnicastLocatorList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </metatrafficUnicastLocatorList>
+        <initialPeersList>
+          <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        </initialPeersList>
+      </builtin>
+      <defaultUnicastLocatorList>
+        <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+      </defaultUnicastLocatorList>
+    </rtps>
+  </participant>
+
+  <!-- pf/mocap/pose: reliable, transient_local, KEEP_LAST 64; transient_local so a logger that matches slightly late still gets early samples -->
+  <data_writer profile_name="pf/mocap/pose">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/mocap/pose">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/vehicle/imu: reliable, transient_local, KEEP_LAST 64 -->
+  <data_writer profile_name="pf/vehicle/imu">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/vehicle/imu">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/vehicle/command: reliable, transient_local, KEEP_LAST 64 -->
+  <data_writer profile_name="pf/vehicle/command">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/vehicle/command">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/controller/status: reliable, transient_local, KEEP_LAST 64 -->
+  <data_writer profile_name="pf/controller/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/controller/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/sim/truth: reliable, transient_local, KEEP_LAST 64 -->
+  <data_writer profile_name="pf/sim/truth">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/sim/truth">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>2048</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>64</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/setpoint: reliable, transient_local, KEEP_LAST 16 -->
+  <data_writer profile_name="pf/setpoint">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>512</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>16</max_samples_per_instance>
+        <allocated_samples>16</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/setpoint">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>512</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>16</max_samples_per_instance>
+        <allocated_samples>16</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/joystick/raw: best effort, volatile, KEEP_LAST 1; only the newest stick state matters; a late sample is worse than none -->
+  <data_writer profile_name="pf/joystick/raw">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_writer>
+  <data_reader profile_name="pf/joystick/raw">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/health: reliable, transient_local, KEEP_LAST 1; latest state per (vehicle, node) key; many nodes per vehicle -->
+  <data_writer profile_name="pf/health">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>256</max_samples>
+        <max_instances>256</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/health">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>256</max_samples>
+        <max_instances>256</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/lockstep/clock: reliable, transient_local, KEEP_LAST 16 -->
+  <data_writer profile_name="pf/lockstep/clock">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>512</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>16</max_samples_per_instance>
+        <allocated_samples>16</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/lockstep/clock">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>512</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>16</max_samples_per_instance>
+        <allocated_samples>16</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/lockstep/ack: reliable, transient_local, KEEP_LAST 16; keyed by (vehicle, node) -->
+  <data_writer profile_name="pf/lockstep/ack">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>4096</max_samples>
+        <max_instances>256</max_instances>
+        <max_samples_per_instance>16</max_samples_per_instance>
+        <allocated_samples>16</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/lockstep/ack">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>4096</max_samples>
+        <max_instances>256</max_instances>
+        <max_samples_per_instance>16</max_samples_per_instance>
+        <allocated_samples>16</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+</profiles>

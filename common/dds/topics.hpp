@@ -1,0 +1,23 @@
+#pragma once
+
+// Topic names of the passiflight contract (idl/passiflight.idl). Each name is also the name of
+// the data_writer / data_reader profile in common/dds/profiles.xml that carries its QoS.
+namespace pf::dds {
+
+inline constexpr const char* kMocapPose = "pf/mocap/pose";
+inline constexpr const char* kImu = "pf/vehicle/imu";
+inline constexpr const char* kCommand = "pf/vehicle/command";
+inline constexpr const char* kControllerStatus = "pf/controller/status";
+inline constexpr const char* kSetpoint = "pf/setpoint";
+inline constexpr const char* kSimTruth = "pf/sim/truth";
+inline constexpr const char* kJoystickRaw = "pf/joystick/raw";
+inline constexpr const char* kHealth = "pf/health";
+inline constexpr const char* kLockstepClock = "pf/lockstep/clock";
+inline constexpr const char* kLockstepAck = "pf/lockstep/ack";
+
+inline constexpr const char* kAllTopics[] = {
+    kMocapPose, kImu,         kCommand, kControllerStatus, kSetpoint,
+    kSimTruth,  kJoystickRaw, kHealth,  kLockstepClock,    kLockstepAck,
+};
+
+}  // namespace pf::dds
