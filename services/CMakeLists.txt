@@ -1,1 +1,6 @@
-# services are added here as they land
+add_subdirectory(support)
+add_subdirectory(plant)
+add_subdirectory(mocap)
+add_subdirectory(setpoint)
+add_subdirectory(controller)
+add_subdirectory(logger)

@@ -28,7 +28,7 @@
     <transport_descriptor>
       <transport_id>pf_shm</transport_id>
       <type>SHM</type>
-      <segment_size>2097152</segment_size>
+      <segment_size>8388608</segment_size>
       <port_queue_capacity>512</port_queue_capacity>
     </transport_descriptor>
   </transport_descriptors>

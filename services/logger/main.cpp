@@ -1,0 +1,97 @@
+// pf-logger: records the passiflight topics (one CSV file per topic plus summary.json) and
+// answers the lockstep END handshake once everything of the run is on disk.
+#include <cstdlib>
+#include <string>
+
+#include <spdlog/spdlog.h>
+
+#include "dds/app.hpp"
+#include "logger/csv_format.hpp"
+#include "logger/recorder.hpp"
+
+namespace {
+
+std::string default_out_dir() {
+    const char* run_dir = std::getenv("PF_RUN_DIR");
+    if (run_dir != nullptr && *run_dir != '\0') return std::string(run_dir) + "/logger";
+    return "./pf-logger-out";
+}
+
+std::string help_footer() {
+    std::string reads, files;
+    for (const char* topic : pf::dds::kAllTopics) {
+        reads += std::string("  ") + topic + "\n";
+        files += "  " + pf::logger::csv_file_name(topic) + "\n";
+    }
+    return "Reads (every topic unless --topics narrows it; pf/lockstep/clock always, for the END "
+           "handshake):\n" +
+           reads +
+           "Writes in --out DIR, one CSV per recorded topic (header = IDL fields; double[3] -> "
+           "_x,_y,_z; double[4] -> _w,_x,_y,_z; %.17g doubles):\n" +
+           files +
+           "  summary.json  {\"topics\": {topic: {\"count\", \"file\"}}, \"duration_wall_s\"}, "
+           "rewritten every 3 s and on exit\n"
+           "Publishes: pf/health (node pf-logger), pf/lockstep/ack (node logger) after a lockstep "
+           "END of --vehicle.";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    pf::dds::CommonOptions common;
+    std::string out_dir = default_out_dir();
+    std::string topic_regex;
+    std::string ready_topics;
+    bool exit_on_end = false;
+
+    CLI::App app{"pf-logger: records passiflight topics to CSV files and summary.json"};
+    pf::dds::add_common_options(app, common);
+    app.add_option("--out", out_dir, "output directory, created if missing ($PF_RUN_DIR/logger if set)")
+        ->type_name("DIR")
+        ->capture_default_str();
+    app.add_option("--topics", topic_regex,
+                   "record only topics whose name matches this regular expression (ECMAScript, "
+                   "matched anywhere in the name; default: all)")
+        ->type_name("REGEX");
+    app.add_option("--ready-topics", ready_topics,
+                   "comma-separated topics whose readers must each match a writer before pf/health "
+                   "says READY (default: ready at once)")
+        ->type_name("LIST");
+    app.add_flag("--exit-on-end", exit_on_end, "exit 0 after acknowledging the lockstep END");
+    app.footer(help_footer());
+    CLI11_PARSE(app, argc, argv);
+
+    return pf::dds::guarded_main(pf::logger::kLoggerNodeName, [&] {
+        pf::dds::setup_logging(pf::logger::kLoggerNodeName, common.log_level);
+        if (!common.config_path.empty()) spdlog::debug("--config {}: pf-logger has no settings there", common.config_path);
+
+        pf::logger::RecorderOptions options;
+        options.domain = common.domain;
+        options.vehicle = common.vehicle;
+        options.out_dir = out_dir;
+        options.topic_regex = topic_regex;
+        options.ready_topics = pf::logger::split_topic_list(ready_topics);
+        pf::logger::Recorder recorder(options);
+        pf::dds::HealthPublisher health(recorder.participant(), common.vehicle, pf::logger::kLoggerNodeName);
+        health.set(pf::msg::HEALTH_STARTING, "waiting for writers on: " + ready_topics);
+        spdlog::info("recording {} topic(s) to {}", recorder.recorded_topics().size(), out_dir);
+
+        bool ready = false;
+        do {
+            if (!ready && recorder.ready()) {
+                ready = true;
+                health.set(pf::msg::HEALTH_READY, "recording to " + out_dir);
+            }
+            if (exit_on_end && recorder.end_acked_step()) {
+                // Gives reliable DDS a moment to repair a lost ack before the writer disappears.
+                pf::dds::StopSignal::wait_for(std::chrono::milliseconds(500));
+                break;
+            }
+        } while (!pf::dds::StopSignal::wait_for(std::chrono::milliseconds(100)));
+
+        health.set(pf::msg::HEALTH_STOPPING, "shutting down");
+        recorder.finish();
+        spdlog::info("stopped: {} samples recorded in {}", recorder.total_count(), out_dir);
+        return 0;
+    });
+}

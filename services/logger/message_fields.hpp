@@ -1,0 +1,115 @@
+#pragma once
+// The one place that knows each message's fields, in IDL order (idl/passiflight.idl). Every
+// output format (CSV header, CSV row, ...) is a visitor over this, so a field added to the IDL
+// needs one line here and every format follows.
+#include "passiflight.h"
+
+namespace pf::logger {
+
+template <class V>
+void visit_fields(const pf::msg::MocapPose& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("frame_number", m.frame_number());
+    v("tracking_valid", m.tracking_valid());
+    v("position", m.position());
+    v("orientation", m.orientation());
+    v("velocity", m.velocity());
+}
+
+template <class V>
+void visit_fields(const pf::msg::ImuState& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("seq", m.seq());
+    v("orientation", m.orientation());
+    v("omega_body", m.omega_body());
+    v("accel_body", m.accel_body());
+}
+
+template <class V>
+void visit_fields(const pf::msg::Setpoint& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("seq", m.seq());
+    v("position", m.position());
+    v("velocity", m.velocity());
+    v("yaw", m.yaw());
+}
+
+template <class V>
+void visit_fields(const pf::msg::ActuatorCommand& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("state_stamp_ns", m.state_stamp_ns());
+    v("seq", m.seq());
+    v("thrust", m.thrust());
+    v("torque_body", m.torque_body());
+}
+
+template <class V>
+void visit_fields(const pf::msg::ControllerStatus& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("mode", m.mode());
+    v("force_world", m.force_world());
+    v("q_desired", m.q_desired());
+    v("omega_desired", m.omega_desired());
+    v("thrust", m.thrust());
+    v("position_error", m.position_error());
+    v("velocity_error", m.velocity_error());
+    v("attitude_error", m.attitude_error());
+    v("setpoints_rejected", m.setpoints_rejected());
+}
+
+template <class V>
+void visit_fields(const pf::msg::SimTruth& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("step", m.step());
+    v("position", m.position());
+    v("velocity", m.velocity());
+    v("orientation", m.orientation());
+    v("omega_body", m.omega_body());
+    v("thrust", m.thrust());
+    v("torque_body", m.torque_body());
+}
+
+template <class V>
+void visit_fields(const pf::msg::JoystickRaw& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("device", m.device());
+    v("axes", m.axes());
+    v("buttons", m.buttons());
+}
+
+template <class V>
+void visit_fields(const pf::msg::NodeHealth& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("node", m.node());
+    v("stamp_ns", m.stamp_ns());
+    v("state", m.state());
+    v("pid", m.pid());
+    v("detail", m.detail());
+}
+
+template <class V>
+void visit_fields(const pf::msg::LockstepClock& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("step", m.step());
+    v("stamp_ns", m.stamp_ns());
+    v("phase", m.phase());
+    v("mocap_count", m.mocap_count());
+    v("setpoint_count", m.setpoint_count());
+}
+
+template <class V>
+void visit_fields(const pf::msg::LockstepAck& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("node", m.node());
+    v("step", m.step());
+    v("published_count", m.published_count());
+}
+
+}  // namespace pf::logger

@@ -1,0 +1,53 @@
+// pf-mocap: the motion-capture bridge. Publishes each rigid body's pose and velocity estimate.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <optional>
+
+#include "control/pbc_config.hpp"
+#include "dds/app.hpp"
+#include "mocap/backend_factory.hpp"
+#include "mocap/dds_pose_sink.hpp"
+#include "sim/loop_timing.hpp"
+
+int main(int argc, char** argv) {
+  pf::dds::CommonOptions common;
+  CLI::App app{
+      "pf-mocap: motion-capture bridge. Backends: sim (measurement model over the plant's truth:\n"
+      "rate, latency, the paper's noise, dropouts; 'none'/'ideal' = exact truth incl. velocity).\n"
+      "  reads:  pf/sim/truth and pf/lockstep/clock (sim backend)\n"
+      "  writes: pf/mocap/pose (MocapPose), pf/lockstep/ack (lockstep), pf/health",
+      "pf-mocap"};
+  pf::dds::add_common_options(app, common);
+  std::string clock, profile, noise;
+  std::optional<double> rate;
+  std::optional<uint64_t> seed;
+  app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
+  app.add_option("--profile", profile, "Controller profile whose position rate is the default mocap rate");
+  app.add_option("--rate", rate, "Mocap frame rate [Hz]");
+  app.add_option("--noise", noise, "Measurement noise: none | ideal | paper")->check(CLI::IsMember({"none", "ideal", "paper"}));
+  app.add_option("--seed", seed, "Noise seed");
+  CLI11_PARSE(app, argc, argv);
+
+  return pf::dds::guarded_main("pf-mocap", [&] {
+    pf::dds::setup_logging("pf-mocap", common.log_level);
+    auto config = pf::mocap::load_mocap_config(common.config_path);
+    if (!clock.empty()) config.clock = pf::service::parse_clock_mode(clock);
+    if (!profile.empty()) config.profile = profile;
+    if (!noise.empty()) config.sim.noise = noise == "ideal" ? "none" : noise;
+    if (seed) config.sim.seed = *seed;
+    if (rate) config.rate_hz = *rate;
+    const double hz = config.rate_hz > 0 ? config.rate_hz : pf::control::load_profile(config.profile).position_rate_hz;
+    const auto period = pf::sim::LoopTiming::from_rates(hz, hz).attitude_period_ns;
+
+    pf::dds::Participant participant(common.domain, "pf-mocap");
+    pf::dds::HealthPublisher health(participant, common.vehicle, "pf-mocap");
+    pf::mocap::DdsPoseSink sink(participant);
+    auto backend = pf::mocap::make_backend(config, participant, common.vehicle, period);
+    spdlog::info("backend {} at {} Hz, noise {}, clock {}", backend->name(), hz, config.sim.noise,
+                 pf::service::to_string(config.clock));
+    health.set(pf::msg::HEALTH_READY, std::string("backend ") + backend->name());
+    const int rc = backend->run(sink);
+    health.set(pf::msg::HEALTH_STOPPING, "stopped");
+    return rc;
+  });
+}

@@ -1,0 +1,102 @@
+#include "mocap/sim_backend.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "support/msg_convert.hpp"
+
+namespace pf::mocap {
+namespace {
+constexpr uint64_t kDropoutStream = 3;
+}
+
+SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config, uint32_t vehicle, uint64_t period_ns)
+    : config_(config),
+      vehicle_(vehicle),
+      period_ns_(period_ns),
+      model_(sim::noise_by_name(config.sim.noise), config.sim.seed),
+      dropout_rng_(sim::stream_seed(config.sim.seed, kDropoutStream)) {
+  truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(dds::kSimTruth, [this](const pf::msg::SimTruth& t) {
+    if (t.vehicle_id() == vehicle_) events_.push(t);
+  });
+  if (config_.clock == service::ClockMode::Lockstep) {
+    clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
+        dds::kLockstepClock, [this](const pf::msg::LockstepClock& c) {
+          if (c.vehicle_id() == vehicle_) events_.push(c);
+        });
+    ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
+  }
+}
+
+void SimBackend::ack(uint64_t step, uint64_t published) {
+  pf::msg::LockstepAck a;
+  a.vehicle_id(vehicle_);
+  a.node(service::kMocapPeer);
+  a.step(step);
+  a.published_count(published);
+  ack_writer_.write(a);
+}
+
+void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
+  if (truth.step() == last_truth_step_) return;  // a re-sent sample
+  last_truth_step_ = truth.step();
+  history_.push_back(truth);
+  // Report the truth sampled latency_s ago; a fresh run has nothing that old yet.
+  const uint64_t latency_ns = static_cast<uint64_t>(std::llround(config_.sim.latency_s * 1e9));
+  while (!history_.empty() && history_.front().stamp_ns() + latency_ns < truth.stamp_ns()) history_.pop_front();
+  if (history_.empty() || history_.front().stamp_ns() + latency_ns != truth.stamp_ns()) return;
+  const pf::msg::SimTruth& measured = history_.front();
+  if (measured.stamp_ns() % period_ns_ != 0) return;  // not a mocap frame time
+  ++frame_;
+  const bool dropped = config_.sim.dropout_probability > 0.0 &&
+                       0.5 * (dropout_rng_.next() + 1.0) < config_.sim.dropout_probability;
+  if (dropped) return;
+  sim::RigidBodyState s;
+  s.position = service::to_eigen(measured.position());
+  s.velocity = service::to_eigen(measured.velocity());
+  s.orientation = service::to_eigen(measured.orientation());
+  s.omega_body = service::to_eigen(measured.omega_body());
+  const sim::PoseMeasurement m = model_.measure(s);
+  MocapSample out;
+  out.vehicle_id = vehicle_;
+  out.stamp_ns = measured.stamp_ns();
+  out.frame_number = frame_;
+  out.position = m.position;
+  out.orientation = m.orientation;
+  out.velocity = m.velocity;
+  sink.publish(out);
+}
+
+int SimBackend::run(PoseSink& sink) {
+  const bool lockstep = config_.clock == service::ClockMode::Lockstep;
+  std::optional<uint64_t> pending_sense;  // a sensing phase whose truth sample has not arrived yet
+  uint64_t acked_step = UINT64_MAX;
+  while (!dds::StopSignal::requested()) {
+    auto event = events_.pop(std::chrono::milliseconds(200));
+    if (!event) continue;
+    if (auto* truth = std::get_if<pf::msg::SimTruth>(&*event)) {
+      on_truth(*truth, sink);
+    } else {
+      const auto& clock = std::get<pf::msg::LockstepClock>(*event);
+      if (clock.phase() == pf::msg::PHASE_END) {
+        spdlog::info("lockstep run ended at step {}: {} poses published", clock.step(), sink.published());
+        return 0;
+      }
+      if (clock.phase() != pf::msg::PHASE_SENSE) continue;
+      if (clock.step() == acked_step) {
+        ack(acked_step, sink.published());  // the plant re-sent: answer again
+        continue;
+      }
+      pending_sense = clock.step();
+    }
+    if (lockstep && pending_sense && last_truth_step_ == *pending_sense) {
+      acked_step = *pending_sense;
+      ack(acked_step, sink.published());
+      pending_sense.reset();
+    }
+  }
+  return 0;
+}
+
+}  // namespace pf::mocap

@@ -1,0 +1,41 @@
+#pragma once
+// The `sim` backend: a seeded measurement model over the plant's truth topic. In lockstep it is a
+// lockstep sensor: it answers every sensing phase with how many poses it has published.
+#include <deque>
+#include <variant>
+
+#include "dds/app.hpp"
+#include "mocap/mocap_backend.hpp"
+#include "mocap/mocap_config.hpp"
+#include "sim/measurement.hpp"
+#include "support/event_queue.hpp"
+
+namespace pf::mocap {
+
+class SimBackend final : public MocapBackend {
+ public:
+  SimBackend(dds::Participant& participant, const MocapConfig& config, uint32_t vehicle, uint64_t period_ns);
+  const char* name() const override { return "sim"; }
+  int run(PoseSink& sink) override;
+
+ private:
+  using Event = std::variant<pf::msg::SimTruth, pf::msg::LockstepClock>;
+  void on_truth(const pf::msg::SimTruth& truth, PoseSink& sink);
+  void ack(uint64_t step, uint64_t published);
+
+  MocapConfig config_;
+  uint32_t vehicle_;
+  uint64_t period_ns_;
+  uint64_t latency_steps_ = 0;
+  sim::MocapMeasurementModel model_;
+  sim::UniformNoise dropout_rng_;
+  service::EventQueue<Event> events_;
+  dds::Reader<pf::msg::SimTruth> truth_reader_;
+  dds::Reader<pf::msg::LockstepClock> clock_reader_;
+  dds::Writer<pf::msg::LockstepAck> ack_writer_;
+  std::deque<pf::msg::SimTruth> history_;  // for latency: the truth samples not yet reported
+  uint64_t last_truth_step_ = UINT64_MAX;
+  uint64_t frame_ = 0;
+};
+
+}  // namespace pf::mocap

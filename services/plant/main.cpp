@@ -1,0 +1,57 @@
+// pf-plant: the simulated vehicle. Integrates the rigid-body dynamics (RK4), publishes what a
+// drone bridge publishes (IMU) plus the truth, applies the latest actuator command.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <sstream>
+
+#include "control/pbc_config.hpp"
+#include "dds/app.hpp"
+#include "plant/plant_node.hpp"
+
+int main(int argc, char** argv) {
+  pf::dds::CommonOptions common;
+  CLI::App app{
+      "pf-plant: simulated quadrotor (AR.Drone 2 parameters, RK4, zero-order hold on commands).\n"
+      "  reads:  pf/vehicle/command (ActuatorCommand), pf/lockstep/ack, pf/health\n"
+      "  writes: pf/vehicle/imu (ImuState), pf/sim/truth (SimTruth), pf/lockstep/clock, pf/health\n"
+      "In lockstep mode it is the clock: a step advances only after the sensors acknowledged it and\n"
+      "the controller answered it. In realtime mode it steps on the wall clock and never waits.",
+      "pf-plant"};
+  pf::dds::add_common_options(app, common);
+  std::string clock, profile, noise, wait_for, end_ack_from;
+  std::optional<double> duration, attitude_rate;
+  std::optional<uint64_t> seed;
+  app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
+  app.add_option("--profile", profile, "Controller profile whose rates the plant steps at (paper, lab, FILE)");
+  app.add_option("--attitude-rate", attitude_rate, "Step rate [Hz] (overrides the profile)");
+  app.add_option("--noise", noise, "IMU noise: none | paper")->check(CLI::IsMember({"none", "paper"}));
+  app.add_option("--seed", seed, "Noise seed");
+  app.add_option("--duration", duration, "Simulated duration [s]; realtime: 0 = until stopped");
+  app.add_option("--wait-for", wait_for, "Lockstep: comma-separated nodes that must be READY before t = 0");
+  app.add_option("--end-ack-from", end_ack_from, "Lockstep: comma-separated nodes that must confirm the end (e.g. logger)");
+  CLI11_PARSE(app, argc, argv);
+
+  return pf::dds::guarded_main("pf-plant", [&] {
+    pf::dds::setup_logging("pf-plant", common.log_level);
+    pf::plant::PlantConfig config = pf::plant::load_plant_config(common.config_path);
+    if (!clock.empty()) config.clock = pf::service::parse_clock_mode(clock);
+    if (!profile.empty()) config.profile = profile;
+    if (!noise.empty()) config.noise = noise;
+    if (seed) config.seed = *seed;
+    if (duration) config.duration_s = *duration;
+    auto split = [](const std::string& s) {
+      std::vector<std::string> out;
+      std::stringstream in(s);
+      for (std::string item; std::getline(in, item, ',');) if (!item.empty()) out.push_back(item);
+      return out;
+    };
+    if (!wait_for.empty()) config.wait_for = split(wait_for);
+    if (!end_ack_from.empty()) config.end_ack_from = split(end_ack_from);
+    const auto rates = pf::control::load_profile(config.profile);
+    const double att = attitude_rate.value_or(config.attitude_rate_hz > 0 ? config.attitude_rate_hz : rates.attitude_rate_hz);
+    const double pos = config.position_rate_hz > 0 ? config.position_rate_hz : rates.position_rate_hz;
+    const auto timing = pf::sim::LoopTiming::from_rates(att, std::min(pos, att), config.plant_substeps);
+    pf::plant::PlantNode node(config, common, timing);
+    return node.run();
+  });
+}

@@ -1,0 +1,19 @@
+# pf-plant defaults (every key optional). CLI options override --clock, --profile, --noise, --seed,
+# --duration, --wait-for, --end-ack-from.
+clock: lockstep
+profile: lab                 # the plant steps at this controller profile's attitude rate
+plant_substeps: 1            # RK4 steps per attitude period
+duration_s: 25
+vehicle: {mass_kg: 0.4306, gravity: 9.81, inertia_diag: [2.04016e-3, 1.56771e-3, 3.51779e-3]}
+actuator_limits: {enabled: false, max_thrust_n: 10, max_torque_nm: 1}
+initial: {position: [0, 0, 0], rpy_deg: [0, 0, 0]}
+noise: none                  # IMU noise (the paper's +-5 % on orientation and body rate)
+seed: 1
+lockstep:
+  sensors: [mocap, setpoint]             # peers that acknowledge every sensing phase
+  wait_for: [pf-controller, pf-mocap, pf-setpoint]
+  end_ack_from: []
+  start_timeout_s: 60
+  step_timeout_s: 20
+realtime:
+  command_timeout_s: 0.25    # older commands are treated as lost: thrust cut

@@ -1,0 +1,81 @@
+#include "setpoint/setpoint_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "support/msg_convert.hpp"
+
+namespace pf::setpoint {
+
+SetpointNode::SetpointNode(dds::Participant& participant, uint32_t vehicle, SetpointSource& source,
+                           SetpointNodeConfig config)
+    : vehicle_(vehicle), source_(source), config_(config) {
+  writer_ = participant.make_writer<pf::msg::SetpointPubSubType>(dds::kSetpoint);
+  if (config_.clock == service::ClockMode::Lockstep) {
+    ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
+    clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
+        dds::kLockstepClock, [this](const pf::msg::LockstepClock& c) {
+          if (c.vehicle_id() == vehicle_) clocks_.push(c);
+        });
+  }
+}
+
+void SetpointNode::publish(const control::Reference& r, uint64_t stamp_ns) {
+  pf::msg::Setpoint m;
+  m.vehicle_id(vehicle_);
+  m.stamp_ns(stamp_ns);
+  m.seq(published_);
+  m.position(service::to_array(r.position));
+  m.velocity(service::to_array(r.velocity));
+  m.yaw(r.yaw);
+  if (writer_.write(m)) ++published_;
+  spdlog::debug("set-point {} at t = {} ns: ({}, {}, {})", published_, stamp_ns, r.position.x(), r.position.y(), r.position.z());
+}
+
+int SetpointNode::run() { return config_.clock == service::ClockMode::Lockstep ? run_lockstep() : run_realtime(); }
+
+int SetpointNode::run_lockstep() {
+  uint64_t acked_step = UINT64_MAX;
+  while (!dds::StopSignal::requested()) {
+    auto clock = clocks_.pop(std::chrono::milliseconds(200));
+    if (!clock) continue;
+    if (clock->phase() == pf::msg::PHASE_END) {
+      spdlog::info("lockstep run ended at step {}: {} set-points published", clock->step(), published_);
+      return 0;
+    }
+    if (clock->phase() != pf::msg::PHASE_SENSE) continue;
+    if (clock->step() != acked_step) {
+      if (auto changed = source_.poll(clock->stamp_ns())) publish(*changed, clock->stamp_ns());
+      acked_step = clock->step();
+    }
+    pf::msg::LockstepAck a;
+    a.vehicle_id(vehicle_);
+    a.node(service::kSetpointPeer);
+    a.step(acked_step);
+    a.published_count(published_);
+    ack_writer_.write(a);
+  }
+  return 0;
+}
+
+int SetpointNode::run_realtime() {
+  const uint64_t start = service::monotonic_ns();
+  const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / config_.rate_hz));
+  const uint64_t republish_ns = static_cast<uint64_t>(config_.republish_period_s * 1e9);
+  uint64_t last_sent = 0;
+  auto next = std::chrono::steady_clock::now();
+  while (!dds::StopSignal::requested()) {
+    const uint64_t now = service::monotonic_ns();
+    if (auto changed = source_.poll(now - start)) {
+      publish(*changed, service::wall_clock_ns());
+      last_sent = now;
+    } else if (republish_ns > 0 && now - last_sent >= republish_ns) {
+      publish(source_.current(), service::wall_clock_ns());
+      last_sent = now;
+    }
+    next += period;
+    if (dds::StopSignal::wait_for(next - std::chrono::steady_clock::now())) break;
+  }
+  return 0;
+}
+
+}  // namespace pf::setpoint

@@ -1,0 +1,34 @@
+#pragma once
+// Where set-points come from. This issue ships the mission source (time-stamped waypoints); a
+// gamepad source (Linux joystick API) implements the same interface.
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "mission/mission.hpp"
+
+namespace pf::setpoint {
+
+class SetpointSource {
+ public:
+  virtual ~SetpointSource() = default;
+  // The set-point in force at t_ns (time since the source started) if it differs from the last
+  // one returned, else nothing.
+  virtual std::optional<control::Reference> poll(uint64_t t_ns) = 0;
+  // The set-point currently in force (for periodic re-publication).
+  virtual const control::Reference& current() const = 0;
+};
+
+class MissionSource final : public SetpointSource {
+ public:
+  explicit MissionSource(mission::Mission mission) : mission_(std::move(mission)) {}
+  std::optional<control::Reference> poll(uint64_t t_ns) override;
+  const control::Reference& current() const override { return mission_.waypoints[index_].reference; }
+
+ private:
+  mission::Mission mission_;
+  std::size_t index_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace pf::setpoint

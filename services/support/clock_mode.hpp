@@ -1,0 +1,18 @@
+#pragma once
+// Two ways to run the stack. lockstep: the plant is the clock; simulated time advances only when
+// every lockstep peer has answered the current step, so runs are deterministic and as fast as the
+// machine allows. realtime: the plant paces itself on the wall clock and never waits, as a drone.
+#include <string>
+
+namespace pf::service {
+
+enum class ClockMode { Lockstep, Realtime };
+
+ClockMode parse_clock_mode(const std::string& text);  // throws std::invalid_argument
+const char* to_string(ClockMode mode);
+
+// Lockstep peer names, as they appear in LockstepAck.node and in the plant's wait list.
+inline constexpr const char* kMocapPeer = "mocap";
+inline constexpr const char* kSetpointPeer = "setpoint";
+
+}  // namespace pf::service

@@ -1,0 +1,116 @@
+// Bad input is refused with the file, the key and the reason, or — at run time — dropped, counted
+// and logged while the vehicle keeps its last valid set-point.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <condition_variable>
+#include <mutex>
+
+#include "dds/app.hpp"
+#include "stack_harness.hpp"
+
+using namespace pf::test;
+
+namespace {
+
+std::string refusal_of(const std::string& mission_yaml, const std::string& name) {
+  const auto dir = fresh_dir("bad-mission-" + name);
+  write_file(dir / "mission.yaml", mission_yaml);
+  const auto r = run(quote(bin("pf-setpoint")) + " --domain 131 --mission " + quote((dir / "mission.yaml").string()),
+                     (dir / "err").string());
+  EXPECT_NE(r.exit_code, 0);
+  return read_file(dir / "err");
+}
+
+}  // namespace
+
+TEST(BadInput, MissionWithNanUnknownKeyOrOutOfRangeIsRefusedAtStart) {
+  const std::string nan = refusal_of("waypoints:\n  - {t: 0, position: [0, 0, 1]}\n  - {t: 5, position: [.nan, 0, 1]}\n", "nan");
+  EXPECT_NE(nan.find("mission.yaml: waypoints[1].position[0]: expected a finite number"), std::string::npos) << nan;
+  const std::string unknown = refusal_of("waypoints:\n  - {t: 0, position: [0, 0, 1], hold: 3}\n", "unknown");
+  EXPECT_NE(unknown.find("waypoints[0].hold: unknown key"), std::string::npos) << unknown;
+  const std::string range = refusal_of("waypoints:\n  - {t: 0, position: [0, 0, 1], yaw_deg: 720}\n", "range");
+  EXPECT_NE(range.find("waypoints[0].yaw_deg: value 720 is out of range"), std::string::npos) << range;
+  // One line, not a dump.
+  EXPECT_EQ(std::count(range.begin(), range.end(), '\n'), 1) << range;
+}
+
+TEST(BadInput, NanSetpointAtRunTimeIsDroppedCountedAndTheLastValidOneKept) {
+  const auto dir = fresh_dir("nan-setpoint");
+  const std::string log = (dir / "controller.log").string();
+  // The controller under test is a real pf-controller process, started and stopped by PID here.
+  pid_t pid = 0;
+  const std::string exe = bin("pf-controller");
+  std::vector<std::string> args = {exe, "--clock", "realtime", "--profile", "lab", "--domain", "130"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+
+  {
+    pf::dds::Participant p(130, "bad-input-test");
+    std::mutex m;
+    std::condition_variable cv;
+    std::vector<pf::msg::ControllerStatus> statuses;
+    auto status_reader = p.make_reader<pf::msg::ControllerStatusPubSubType>(pf::dds::kControllerStatus, [&](const auto& s) {
+      std::lock_guard lock(m);
+      statuses.push_back(s);
+      cv.notify_all();
+    });
+    auto setpoints = p.make_writer<pf::msg::SetpointPubSubType>(pf::dds::kSetpoint);
+    auto poses = p.make_writer<pf::msg::MocapPosePubSubType>(pf::dds::kMocapPose);
+    ASSERT_TRUE(setpoints.wait_for_matched(1, std::chrono::seconds(30)));
+    ASSERT_TRUE(poses.wait_for_matched(1, std::chrono::seconds(30)));
+    ASSERT_TRUE(status_reader.wait_for_matched(1, std::chrono::seconds(30)));
+
+    auto send_setpoint = [&](double x, uint64_t seq) {
+      pf::msg::Setpoint s;
+      s.vehicle_id(1);
+      s.seq(seq);
+      s.position({x, 0.0, 1.0});
+      setpoints.write(s);
+    };
+    auto pose_and_wait = [&](uint64_t stamp) {
+      pf::msg::MocapPose pose;
+      pose.vehicle_id(1);
+      pose.stamp_ns(stamp);
+      pose.tracking_valid(true);
+      pose.orientation({1, 0, 0, 0});
+      std::unique_lock lock(m);
+      const auto before = statuses.size();
+      lock.unlock();
+      poses.write(pose);
+      lock.lock();
+      EXPECT_TRUE(cv.wait_for(lock, std::chrono::seconds(30), [&] { return statuses.size() > before; }));
+      return statuses.back();
+    };
+    send_setpoint(0.5, 0);
+    // A set-point and a pose travel on different topics: poll until the set-point took effect.
+    pf::msg::ControllerStatus st;
+    for (int i = 0; i < 300; ++i) {
+      st = pose_and_wait(1000 + i);
+      if (st.position_error()[0] == -0.5) break;
+    }
+    ASSERT_EQ(st.position_error()[0], -0.5);
+    send_setpoint(std::nan(""), 1);
+    send_setpoint(std::numeric_limits<double>::infinity(), 2);
+    for (int i = 0; i < 300 && st.setpoints_rejected() < 2; ++i) st = pose_and_wait(2000 + i);
+    EXPECT_EQ(st.setpoints_rejected(), 2u);
+    EXPECT_EQ(st.position_error()[0], -0.5) << "the last valid set-point (x = 0.5) must stay in force";
+    EXPECT_TRUE(std::isfinite(st.thrust()));
+  }
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "pf-controller did not shut down cleanly";
+  const std::string text = read_file(log);
+  EXPECT_NE(text.find("dropped invalid set-point seq 1"), std::string::npos) << text;
+  EXPECT_NE(text.find("dropped invalid set-point seq 2"), std::string::npos) << text;
+}

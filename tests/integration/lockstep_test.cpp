@@ -1,0 +1,75 @@
+// The distributed stack in lockstep computes what the in-process simulation computes, bit for bit
+// (up to 1e-9), and two runs with the same seed write identical command logs.
+#include <gtest/gtest.h>
+
+#include "stack_harness.hpp"
+
+using namespace pf::test;
+
+namespace {
+
+nlohmann::json distributed(const std::string& profile, int domain, const std::vector<std::string>& vars,
+                           std::filesystem::path* run_dir_out = nullptr) {
+  const auto dir = fresh_dir("lockstep-" + profile + "-" + std::to_string(domain));
+  const auto run_dir = dir / "run";
+  const auto launched = launch(source("services/launch/square_" + profile + ".yaml"), run_dir, domain, vars);
+  EXPECT_EQ(launched.exit_code, 0) << read_file(dir / "run.launch.err");
+  std::string report_args = " --json";
+  for (const auto& v : vars) {
+    if (v.rfind("noise=", 0) == 0) report_args += " --noise " + v.substr(6);
+  }
+  const auto report = run(quote(bin("pf-flight-report")) + " " + quote((run_dir / "logger").string()) + report_args,
+                          (dir / "report.err").string());
+  EXPECT_EQ(report.exit_code, 0) << read_file(dir / "report.err") << "\nplant log:\n" << read_file(run_dir / "plant.log");
+  if (run_dir_out) *run_dir_out = run_dir;
+  return last_json_line(report.out);
+}
+
+nlohmann::json in_process(const std::string& args) {
+  const auto r = run(quote(bin("pf-reproduce")) + " " + args + " --json");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  return last_json_line(r.out);
+}
+
+void expect_same_flight(const nlohmann::json& a, const nlohmann::json& b) {
+  ASSERT_FALSE(a.at("diverged").get<bool>()) << a.dump();
+  ASSERT_FALSE(b.at("diverged").get<bool>()) << b.dump();
+  for (const char* key : {"iae_true", "iae_meas"}) {
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(a.at(key)[i].get<double>(), b.at(key)[i].get<double>(), 1e-9) << key << "[" << i << "]";
+    }
+  }
+  EXPECT_NEAR(a.at("final_position_error_m").get<double>(), b.at("final_position_error_m").get<double>(), 1e-9);
+  EXPECT_NEAR(a.at("max_thrust_n").get<double>(), b.at("max_thrust_n").get<double>(), 1e-9);
+  EXPECT_NEAR(a.at("max_torque_nm").get<double>(), b.at("max_torque_nm").get<double>(), 1e-9 * b.at("max_torque_nm").get<double>());
+}
+
+}  // namespace
+
+TEST(StackLockstep, LabSquareEqualsInProcessSimulation) {
+  const auto a = distributed("lab", 120, {"noise=none"});
+  const auto b = in_process("--profile lab --noise none");
+  expect_same_flight(a, b);
+  EXPECT_LT(a.at("final_position_error_m").get<double>(), 0.05);
+}
+
+TEST(StackLockstep, PaperSquareAt4kHzEqualsInProcessSimulation) {
+  const auto a = distributed("paper", 121, {"noise=none"});
+  const auto b = in_process("--profile paper --attitude-rate 4000 --position-rate 4000 --noise none");
+  expect_same_flight(a, b);
+  EXPECT_LT(a.at("final_position_error_m").get<double>(), 0.05);
+}
+
+TEST(StackLockstep, SameSeedGivesByteIdenticalCommandLogsAndMatchesInProcessNoise) {
+  const std::vector<std::string> vars = {"noise=paper", "seed=7", "duration=6"};
+  std::filesystem::path first, second;
+  const auto a = distributed("lab", 122, vars, &first);
+  const auto b = distributed("lab", 123, vars, &second);
+  const std::string commands_a = read_file(first / "logger" / "pf_vehicle_command.csv");
+  const std::string commands_b = read_file(second / "logger" / "pf_vehicle_command.csv");
+  const auto rows = std::count(commands_a.begin(), commands_a.end(), '\n');
+  EXPECT_EQ(rows, 1 + 3000) << "header + one command per step at 500 Hz for 6 s";
+  EXPECT_TRUE(commands_a == commands_b) << "command logs differ between two runs with the same seed";
+  // The noise streams are the in-process simulation's too: same seed, same flight.
+  expect_same_flight(a, in_process("--profile lab --noise paper --seed 7 --duration 6"));
+}

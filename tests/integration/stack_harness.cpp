@@ -1,0 +1,67 @@
+#include "stack_harness.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace pf::test {
+
+std::string bin(const std::string& name) { return std::string(PF_BIN_DIR) + "/" + name; }
+std::string source(const std::string& path) { return std::string(PF_SOURCE_DIR) + "/" + path; }
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("pf-it-" + std::to_string(::getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+CommandResult run(const std::string& command, const std::string& stderr_file) {
+  const std::string full = command + (stderr_file.empty() ? "" : " 2>" + quote(stderr_file));
+  CommandResult r;
+  FILE* pipe = ::popen(full.c_str(), "r");
+  if (!pipe) throw std::runtime_error("popen failed: " + command);
+  std::array<char, 4096> buf{};
+  size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_file(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+nlohmann::json last_json_line(const std::string& out) {
+  const auto end = out.find_last_not_of('\n');
+  if (end == std::string::npos) throw std::runtime_error("no output");
+  const auto start = out.rfind('\n', end);
+  return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1, end + 1 - (start == std::string::npos ? 0 : start + 1)));
+}
+
+CommandResult launch(const std::string& launch_file, const std::filesystem::path& run_dir, int domain,
+                     const std::vector<std::string>& vars) {
+  std::string cmd = quote(bin("pf-launch")) + " " + quote(launch_file) + " --root " + quote(PF_SOURCE_DIR) + " --run-dir " +
+                    quote(run_dir.string()) + " --domain " + std::to_string(domain);
+  for (const auto& v : vars) cmd += " --var " + quote(v);
+  return run(cmd, (run_dir.parent_path() / (run_dir.filename().string() + ".launch.err")).string());
+}
+
+}  // namespace pf::test
