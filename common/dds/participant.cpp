@@ -1,9 +1,15 @@
 #include "dds/participant.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <iterator>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/attributes/SubscriberAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 
 #include "dds/locators.hpp"
@@ -49,7 +55,9 @@ void WriterState::on_publication_matched(fdds::DataWriter*,
 bool WriterState::write(const void* sample) {
     fdds::DataWriter* w = writer.load();
     // DataWriter::write takes a non-const pointer but only reads the sample.
-    return w != nullptr && w->write(const_cast<void*>(sample));
+    const bool ok = w != nullptr && w->write(const_cast<void*>(sample));
+    if (ok) written.fetch_add(1, std::memory_order_relaxed);
+    return ok;
 }
 
 void log_callback_failure(const std::string& topic, const char* what) {
@@ -91,15 +99,22 @@ Participant::Participant(std::uint32_t domain, std::string node_name, std::strin
     }
 }
 
-Participant::~Participant() {
+Participant::~Participant() { close(); }
+
+void Participant::close() {
+    std::lock_guard<std::mutex> lock(close_mutex_);
+    if (participant_ == nullptr) return;
     for (auto& endpoint : endpoints_) {
         if (auto* writer_state = dynamic_cast<detail::WriterState*>(endpoint.get())) {
             writer_state->writer.store(nullptr);
         }
     }
+    // After the handles went inert, so no write can land after the counts were taken.
+    write_published_counts();
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-    // endpoints_ (the listeners) die only now, after every DDS thread of this participant stopped.
+    participant_ = nullptr;
+    // endpoints_ (the listeners) die only with this object, after every DDS thread stopped.
 }
 
 fdds::Topic* Participant::topic_for(const std::string& topic, fdds::TypeSupport type) {
@@ -159,6 +174,74 @@ void Participant::create_reader(const std::string& name, fdds::TypeSupport type,
 void Participant::keep(std::shared_ptr<detail::EndpointState> state) {
     std::lock_guard<std::mutex> lock(mutex_);
     endpoints_.push_back(std::move(state));
+}
+
+std::map<std::string, std::string> Participant::reader_qos_description(const std::string& name) {
+    ensure_profiles_loaded();
+    namespace xml = eprosima::fastrtps::xmlparser;
+    eprosima::fastrtps::SubscriberAttributes attributes;
+    if (xml::XMLProfileManager::fillSubscriberAttributes(name, attributes, false) != xml::XMLP_ret::XML_OK) {
+        throw DdsError("unknown topic " + name + ": no data_reader profile of that name in " +
+                       profiles_path());
+    }
+    std::map<std::string, std::string> out;
+    out["reliability"] =
+        attributes.qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS ? "RELIABLE" : "BEST_EFFORT";
+    switch (attributes.qos.m_durability.kind) {
+        case fdds::VOLATILE_DURABILITY_QOS: out["durability"] = "VOLATILE"; break;
+        case fdds::TRANSIENT_LOCAL_DURABILITY_QOS: out["durability"] = "TRANSIENT_LOCAL"; break;
+        case fdds::TRANSIENT_DURABILITY_QOS: out["durability"] = "TRANSIENT"; break;
+        default: out["durability"] = "PERSISTENT"; break;
+    }
+    const auto& history = attributes.topic.historyQos;
+    out["history_kind"] = history.kind == fdds::KEEP_ALL_HISTORY_QOS ? "KEEP_ALL" : "KEEP_LAST";
+    out["history_depth"] = std::to_string(history.depth);
+    return out;
+}
+
+std::map<std::string, std::uint64_t> Participant::written_counts() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::map<std::string, std::uint64_t> counts;
+    for (const auto& endpoint : endpoints_) {
+        if (auto* writer_state = dynamic_cast<const detail::WriterState*>(endpoint.get())) {
+            counts[writer_state->topic] += writer_state->written.load();
+        }
+    }
+    return counts;
+}
+
+void Participant::write_published_counts() const {
+    const char* run_dir = std::getenv("PF_RUN_DIR");
+    if (run_dir == nullptr || *run_dir == '\0') return;
+    const auto counts = written_counts();
+    if (counts.empty()) return;  // not a publisher
+    // Node and topic names are plain identifiers, but escape anyway so the file always parses.
+    auto quoted = [](const std::string& text) {
+        std::string q = "\"";
+        for (char c : text) {
+            if (c == '"' || c == '\\') q += '\\';
+            if (static_cast<unsigned char>(c) >= 0x20) q += c;
+        }
+        return q + "\"";
+    };
+    std::string json = "{\"node\": " + quoted(node_name_) + ", \"topics\": {";
+    bool first = true;
+    for (const auto& [topic, n] : counts) {
+        json += (first ? "" : ", ") + quoted(topic) + ": " + std::to_string(n);
+        first = false;
+    }
+    json += "}}\n";
+    const std::string path = std::string(run_dir) + "/published-" + node_name_ + ".json";
+    const std::string temporary = path + ".tmp";
+    std::FILE* f = std::fopen(temporary.c_str(), "w");
+    if (f == nullptr) {
+        spdlog::warn("cannot write {}: {}", temporary, std::strerror(errno));
+        return;
+    }
+    const bool ok = std::fwrite(json.data(), 1, json.size(), f) == json.size();
+    if (std::fclose(f) != 0 || !ok || std::rename(temporary.c_str(), path.c_str()) != 0) {
+        spdlog::warn("cannot write {}: {}", path, std::strerror(errno));
+    }
 }
 
 std::vector<std::string> Participant::announced_locators() const {

@@ -49,6 +49,8 @@ public:
     bool write(const void* sample);
 
     std::atomic<eprosima::fastdds::dds::DataWriter*> writer{nullptr};
+    // Samples DDS accepted; what a "nothing lost" check compares a recording against.
+    std::atomic<std::uint64_t> written{0};
 };
 
 void log_callback_failure(const std::string& topic, const char* what);
@@ -65,7 +67,11 @@ public:
             if (!info.valid_data) continue;  // disposal / unregistration notices carry no data
             // An escaping exception would terminate the process from a DDS thread.
             try {
-                on_sample(sample);
+                if (on_sample_with_info) {
+                    on_sample_with_info(sample, info);
+                } else {
+                    on_sample(sample);
+                }
             } catch (const std::exception& e) {
                 log_callback_failure(topic, e.what());
             } catch (...) {
@@ -80,6 +86,8 @@ public:
     }
 
     std::function<void(const T&)> on_sample;
+    // Set instead of on_sample by make_reader_with_info (source timestamp etc.).
+    std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> on_sample_with_info;
 };
 
 }  // namespace detail
@@ -92,6 +100,8 @@ public:
 
     // False when the handle is empty, its Participant is gone, or DDS refused the sample.
     bool write(const T& sample) { return state_ && state_->write(&sample); }
+    // Successful write() calls so far on this writer.
+    std::uint64_t written_count() const { return state_ ? state_->written.load() : 0; }
     int matched() const { return state_ ? state_->matches.current() : 0; }
     // True once at least n readers matched; false on timeout or StopSignal::requested().
     bool wait_for_matched(int n, std::chrono::milliseconds timeout) const {
@@ -135,6 +145,9 @@ public:
     Participant(std::uint32_t domain, std::string node_name,
                 std::string profile = kDefaultParticipantProfile);
     ~Participant();
+    // Deletes every DDS entity now, so no callback runs after this returns (idempotent). Owners
+    // of callback targets call it before those targets are destroyed; handles become inert.
+    void close();
     Participant(const Participant&) = delete;
     Participant& operator=(const Participant&) = delete;
 
@@ -162,6 +175,28 @@ public:
         return Reader<typename PubSubType::type>(std::move(state));
     }
 
+    // Same as make_reader, but the callback also gets the SampleInfo (e.g. source_timestamp).
+    template <class PubSubType>
+    Reader<typename PubSubType::type> make_reader_with_info(
+        const std::string& topic,
+        std::function<void(const typename PubSubType::type&, const eprosima::fastdds::dds::SampleInfo&)> on_sample) {
+        auto state = std::make_shared<detail::ReaderState<typename PubSubType::type>>();
+        state->topic = topic;
+        state->on_sample_with_info = std::move(on_sample);
+        create_reader(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()), state.get());
+        keep(state);
+        return Reader<typename PubSubType::type>(std::move(state));
+    }
+
+    // The data_reader QoS of `topic`'s profile as text, for recordings: keys "reliability"
+    // (RELIABLE|BEST_EFFORT), "durability" (VOLATILE|TRANSIENT_LOCAL|TRANSIENT|PERSISTENT),
+    // "history_kind" (KEEP_LAST|KEEP_ALL), "history_depth". Loads the profiles if needed, so no
+    // participant is required. Unknown topic -> DdsError.
+    static std::map<std::string, std::string> reader_qos_description(const std::string& topic);
+
+    // Successful writes per topic over every writer of this participant so far.
+    std::map<std::string, std::uint64_t> written_counts() const;
+
     // Locators this participant announces in SPDP (metatraffic, then default; unicast before
     // multicast), e.g. "UDPv4:127.0.0.1:7412", "SHM:7413", read from one of its announcements
     // on the wire: binds a free SPDP port of the domain on 127.0.0.1 and waits for the next
@@ -182,6 +217,8 @@ private:
     void create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
                        eprosima::fastdds::dds::DataReaderListener* listener);
     void keep(std::shared_ptr<detail::EndpointState> state);
+    // $PF_RUN_DIR/published-<node_name>.json with written_counts(); no-op without PF_RUN_DIR.
+    void write_published_counts() const;
 
     std::uint32_t domain_;
     std::string node_name_;
@@ -189,7 +226,8 @@ private:
     eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
     eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
     eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
-    std::mutex mutex_;
+    mutable std::mutex mutex_;
+    std::mutex close_mutex_;
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
     std::vector<std::shared_ptr<detail::EndpointState>> endpoints_;
 };

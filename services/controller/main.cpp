@@ -5,6 +5,7 @@
 #include "config/yaml_config.hpp"
 #include "controller/controller_node.hpp"
 #include "dds/app.hpp"
+#include "support/close_guard.hpp"
 
 int main(int argc, char** argv) {
   pf::dds::CommonOptions common;
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     pf::dds::Participant participant(common.domain, "pf-controller");
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-controller");
     pf::controller::ControllerNode node(participant, common.vehicle, loaded, pf::service::parse_clock_mode(clock));
+    pf::service::CloseParticipantFirst close_first(participant);
     spdlog::info("profile {} (K_pr {}, K_vr {}), clock {}", loaded.name, loaded.pbc.gains.k_pr.x(), loaded.pbc.gains.k_vr.x(), clock);
     health.set(pf::msg::HEALTH_READY, "profile " + loaded.name);
     const int rc = node.run();

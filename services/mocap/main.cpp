@@ -5,6 +5,7 @@
 
 #include "control/pbc_config.hpp"
 #include "dds/app.hpp"
+#include "support/close_guard.hpp"
 #include "mocap/backend_factory.hpp"
 #include "mocap/dds_pose_sink.hpp"
 #include "sim/loop_timing.hpp"
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-mocap");
     pf::mocap::DdsPoseSink sink(participant);
     auto backend = pf::mocap::make_backend(config, participant, common.vehicle, period);
+    pf::service::CloseParticipantFirst close_first(participant);
     spdlog::info("backend {} at {} Hz, noise {}, clock {}", backend->name(), hz, config.sim.noise,
                  pf::service::to_string(config.clock));
     health.set(pf::msg::HEALTH_READY, std::string("backend ") + backend->name());

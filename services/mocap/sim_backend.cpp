@@ -70,7 +70,8 @@ void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
 
 int SimBackend::run(PoseSink& sink) {
   const bool lockstep = config_.clock == service::ClockMode::Lockstep;
-  std::optional<uint64_t> pending_sense;  // a sensing phase whose truth sample has not arrived yet
+  constexpr uint64_t kNone = UINT64_MAX;
+  uint64_t pending_sense = kNone;  // a sensing phase whose truth sample has not arrived yet
   uint64_t acked_step = UINT64_MAX;
   while (!dds::StopSignal::requested()) {
     auto event = events_.pop(std::chrono::milliseconds(200));
@@ -90,10 +91,10 @@ int SimBackend::run(PoseSink& sink) {
       }
       pending_sense = clock.step();
     }
-    if (lockstep && pending_sense && last_truth_step_ == *pending_sense) {
-      acked_step = *pending_sense;
+    if (lockstep && pending_sense != kNone && last_truth_step_ == pending_sense) {
+      acked_step = pending_sense;
       ack(acked_step, sink.published());
-      pending_sense.reset();
+      pending_sense = kNone;
     }
   }
   return 0;

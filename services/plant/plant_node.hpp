@@ -15,6 +15,8 @@ namespace pf::plant {
 class PlantNode {
  public:
   PlantNode(const PlantConfig& config, const dds::CommonOptions& common, const sim::LoopTiming& timing);
+  // DDS callbacks capture this object: stop them before any member is destroyed.
+  ~PlantNode() { participant_.close(); }
   int run();
 
  private:

@@ -4,6 +4,7 @@
 
 #include "config/yaml_config.hpp"
 #include "dds/app.hpp"
+#include "support/close_guard.hpp"
 #include "setpoint/setpoint_node.hpp"
 
 namespace {
@@ -57,6 +58,7 @@ int main(int argc, char** argv) {
     pf::dds::Participant participant(common.domain, "pf-setpoint");
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-setpoint");
     pf::setpoint::SetpointNode node(participant, common.vehicle, source, config.node);
+    pf::service::CloseParticipantFirst close_first(participant);
     spdlog::info("mission {}, clock {}", config.mission, pf::service::to_string(config.node.clock));
     health.set(pf::msg::HEALTH_READY, "mission " + config.mission);
     const int rc = node.run();

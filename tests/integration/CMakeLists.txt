@@ -8,3 +8,4 @@ target_compile_definitions(pf_stack_tests PRIVATE PF_BIN_DIR="${CMAKE_RUNTIME_OU
                                                   PF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(pf_stack_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-launch pf-reproduce pf-flight-report)
 gtest_discover_tests(pf_stack_tests PROPERTIES LABELS integration TIMEOUT 900 DISCOVERY_TIMEOUT 60)
+include(${CMAKE_CURRENT_SOURCE_DIR}/logger_tests.cmake)

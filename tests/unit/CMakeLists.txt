@@ -5,6 +5,7 @@ add_executable(pf_core_tests
   passivity_test.cpp
   closed_loop_test.cpp
   config_test.cpp
-  mission_test.cpp)
-target_link_libraries(pf_core_tests PRIVATE pf_sim GTest::gtest_main pf_warnings)
+  mission_test.cpp
+  controller_core_test.cpp)
+target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core GTest::gtest_main pf_warnings)
 gtest_discover_tests(pf_core_tests PROPERTIES LABELS unit)
