@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
 
 namespace pf::mocap {
@@ -30,12 +31,7 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
 }
 
 void SimBackend::ack(uint64_t step, uint64_t published) {
-  pf::msg::LockstepAck a;
-  a.vehicle_id(vehicle_);
-  a.node(service::kMocapPeer);
-  a.step(step);
-  a.published_count(published);
-  ack_writer_.write(a);
+  service::send_ack(ack_writer_, vehicle_, service::kMocapPeer, step, published);
 }
 
 void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {

@@ -91,53 +91,41 @@ void PlantNode::publish_clock(uint64_t step, uint8_t phase) {
   clock_writer_.write(clock_msg_);
 }
 
-bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, uint8_t phase) {
+bool PlantNode::wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who) {
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.step_timeout_s);
   std::unique_lock lock(mutex_);
-  auto all_acked = [&] {
-    for (const auto& n : nodes) {
-      auto it = acks_.find(n);
-      if (it == acks_.end() || it->second.first < step) return false;
-    }
-    return true;
-  };
-  while (!all_acked()) {
+  while (!answered()) {
     if (dds::StopSignal::requested()) return false;
     if (std::chrono::steady_clock::now() > give_up) {
-      std::string silent;
-      for (const auto& n : nodes) {
-        if (!acks_.count(n) || acks_[n].first < step) silent += (silent.empty() ? "" : ", ") + n;
-      }
-      throw std::runtime_error("lockstep: no answer from " + silent + " for step " + std::to_string(step) + " within " +
-                               std::to_string(config_.step_timeout_s) + " s");
+      throw std::runtime_error("lockstep: no answer from " + who() + " for step " + std::to_string(clock_msg_.step()) +
+                               " within " + std::to_string(config_.step_timeout_s) + " s");
     }
-    if (!cv_.wait_for(lock, kResendPeriod, all_acked)) {
+    if (!cv_.wait_for(lock, kResendPeriod, answered)) {
       lock.unlock();
       clock_writer_.write(clock_msg_);  // same sample again: peers answer duplicates idempotently
       lock.lock();
-      (void)phase;
     }
   }
   return true;
 }
 
+bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nodes) {
+  auto silent = [&] {
+    std::string list;
+    for (const auto& n : nodes) {
+      auto it = acks_.find(n);
+      if (it == acks_.end() || it->second.first < step) list += (list.empty() ? "" : ", ") + n;
+    }
+    return list;
+  };
+  return wait_answered([&] { return silent().empty(); }, silent);
+}
+
 std::optional<sim::ActuatorInput> PlantNode::wait_for_command(uint64_t step) {
   const uint64_t stamp = timing_.stamp_ns(step);
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.step_timeout_s);
-  std::unique_lock lock(mutex_);
   auto answered = [&] { return latest_command_ && latest_command_->state_stamp_ns == stamp; };
-  while (!answered()) {
-    if (dds::StopSignal::requested()) return std::nullopt;
-    if (std::chrono::steady_clock::now() > give_up) {
-      throw std::runtime_error("lockstep: no command from the controller for step " + std::to_string(step) + " within " +
-                               std::to_string(config_.step_timeout_s) + " s");
-    }
-    if (!cv_.wait_for(lock, kResendPeriod, answered)) {
-      lock.unlock();
-      clock_writer_.write(clock_msg_);
-      lock.lock();
-    }
-  }
+  if (!wait_answered(answered, [] { return std::string("the controller"); })) return std::nullopt;
+  std::lock_guard lock(mutex_);
   return latest_command_->input;
 }
 
@@ -164,7 +152,7 @@ int PlantNode::run_lockstep() {
   for (uint64_t k = 0; k < steps; ++k) {
     publish_state(k, applied);
     publish_clock(k, pf::msg::PHASE_SENSE);
-    if (!wait_for_acks(k, config_.lockstep_sensors, pf::msg::PHASE_SENSE)) return 0;
+    if (!wait_for_acks(k, config_.lockstep_sensors)) return 0;
     publish_clock(k, pf::msg::PHASE_CONTROL);
     const auto command = wait_for_command(k);
     if (!command) return 0;
@@ -181,7 +169,7 @@ int PlantNode::run_lockstep() {
   }
   publish_state(steps, applied);
   publish_clock(steps, pf::msg::PHASE_END);
-  if (!config_.end_ack_from.empty() && !wait_for_acks(steps, config_.end_ack_from, pf::msg::PHASE_END)) return 0;
+  if (!config_.end_ack_from.empty() && !wait_for_acks(steps, config_.end_ack_from)) return 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   spdlog::info("lockstep run finished: {} steps, {:.3f} s wall ({:.1f}x real time)", steps, wall, config_.duration_s / wall);
   health_.set(pf::msg::HEALTH_STOPPING, "run finished");

@@ -2,6 +2,7 @@
 // pf-plant's DDS shell: publishes what a drone bridge would (IMU) plus the truth, applies the
 // latest command, and in lockstep mode is the clock of the whole stack.
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -32,7 +33,9 @@ class PlantNode {
   void publish_clock(uint64_t step, uint8_t phase);
   // Lockstep waits: re-send the current clock sample while waiting, so a peer that matched late
   // (or a lost sample) cannot stall the run; give up after step_timeout_s.
-  bool wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, uint8_t phase);
+  // `answered` and `who` run with mutex_ held.
+  bool wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who);
+  bool wait_for_acks(uint64_t step, const std::vector<std::string>& nodes);
   std::optional<sim::ActuatorInput> wait_for_command(uint64_t step);
 
   PlantConfig config_;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
 
 namespace pf::setpoint {
@@ -47,12 +48,7 @@ int SetpointNode::run_lockstep() {
       if (auto changed = source_.poll(clock->stamp_ns())) publish(*changed, clock->stamp_ns());
       acked_step = clock->step();
     }
-    pf::msg::LockstepAck a;
-    a.vehicle_id(vehicle_);
-    a.node(service::kSetpointPeer);
-    a.step(acked_step);
-    a.published_count(published_);
-    ack_writer_.write(a);
+    service::send_ack(ack_writer_, vehicle_, service::kSetpointPeer, acked_step, published_);
   }
   return 0;
 }
