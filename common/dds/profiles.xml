@@ -87,13 +87,16 @@
   </participant>
 
   <!-- pf/mocap/pose: reliable, transient_local, KEEP_LAST 64; transient_local so a logger that matches slightly late still gets early samples -->
+  <!-- State and command topics keep 4096 samples per vehicle on both sides: a recorder that falls
+       behind under load (a loaded 2-core CI machine) then still receives every sample instead of
+       having the oldest overwritten (KEEP_LAST); at the lockstep rate that is seconds of slack. -->
   <data_writer profile_name="pf/mocap/pose">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -109,11 +112,11 @@
   </data_writer>
   <data_reader profile_name="pf/mocap/pose">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -127,11 +130,11 @@
   <!-- pf/vehicle/imu: reliable, transient_local, KEEP_LAST 64 -->
   <data_writer profile_name="pf/vehicle/imu">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -147,11 +150,11 @@
   </data_writer>
   <data_reader profile_name="pf/vehicle/imu">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -165,11 +168,11 @@
   <!-- pf/vehicle/command: reliable, transient_local, KEEP_LAST 64 -->
   <data_writer profile_name="pf/vehicle/command">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -185,11 +188,11 @@
   </data_writer>
   <data_reader profile_name="pf/vehicle/command">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -203,11 +206,11 @@
   <!-- pf/controller/status: reliable, transient_local, KEEP_LAST 64 -->
   <data_writer profile_name="pf/controller/status">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -223,11 +226,11 @@
   </data_writer>
   <data_reader profile_name="pf/controller/status">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -241,11 +244,11 @@
   <!-- pf/sim/truth: reliable, transient_local, KEEP_LAST 64 -->
   <data_writer profile_name="pf/sim/truth">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -261,11 +264,11 @@
   </data_writer>
   <data_reader profile_name="pf/sim/truth">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>2048</max_samples>
+        <max_samples>131072</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>64</max_samples_per_instance>
+        <max_samples_per_instance>4096</max_samples_per_instance>
         <allocated_samples>64</allocated_samples>
       </resourceLimitsQos>
     </topic>

@@ -26,9 +26,9 @@ struct ExpectedQos {
 };
 
 const std::map<std::string, ExpectedQos> kExpected{
-    {kMocapPose, {true, true, 64}},       {kImu, {true, true, 64}},
-    {kCommand, {true, true, 64}},         {kControllerStatus, {true, true, 64}},
-    {kSimTruth, {true, true, 64}},        {kSetpoint, {true, true, 16}},
+    {kMocapPose, {true, true, 4096}},       {kImu, {true, true, 4096}},
+    {kCommand, {true, true, 4096}},         {kControllerStatus, {true, true, 4096}},
+    {kSimTruth, {true, true, 4096}},        {kSetpoint, {true, true, 16}},
     {kJoystickRaw, {false, false, 1}},    {kHealth, {true, true, 1}},
     {kLockstepClock, {true, true, 16}},   {kLockstepAck, {true, true, 16}},
 };

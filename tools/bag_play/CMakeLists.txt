@@ -1,0 +1,25 @@
+# Raw-CDR type support (sources live in common/dds, headers "dds/raw_*.hpp", "dds/topic_types.hpp"),
+# built here so common/dds/CMakeLists.txt stays untouched.
+add_library(pf_dds_raw STATIC
+  ${PROJECT_SOURCE_DIR}/common/dds/topic_types.cpp
+  ${PROJECT_SOURCE_DIR}/common/dds/raw_cdr_type.cpp
+  ${PROJECT_SOURCE_DIR}/common/dds/raw_publisher.cpp)
+target_link_libraries(pf_dds_raw PUBLIC pf_dds PRIVATE pf_warnings)
+
+# `play` subcommand of pf-bag; headers are used as "bag_play/<name>.hpp".
+add_library(pf_bag_play STATIC
+  recorded_channels.cpp
+  timed_play.cpp
+  lockstep_replay.cpp
+  play_command.cpp)
+target_include_directories(pf_bag_play PUBLIC ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(pf_bag_play
+  PUBLIC pf_dds_raw pf_mcap pf_app CLI11::CLI11
+  PRIVATE pf_logger_core spdlog::spdlog pf_warnings)
+
+add_executable(pf-bag-play main.cpp)
+target_link_libraries(pf-bag-play PRIVATE pf_bag_play pf_warnings)
+
+# Bench helper for tools/bench-play (synthetic recording at real-time flight rates).
+add_executable(pf-bag-bench-synth bench_synth.cpp)
+target_link_libraries(pf-bag-bench-synth PRIVATE pf_mcap pf_logger_core pf_app pf_warnings)
