@@ -122,6 +122,12 @@ void Writer::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns,
   if (chunk_.records.size() >= options_.chunk_size) flush_chunk();
 }
 
+void Writer::finish_chunk() {
+  std::lock_guard lock(mutex_);
+  require_open("finish_chunk");
+  flush_chunk();
+}
+
 void Writer::flush_chunk() {
   if (chunk_.index.empty()) return;
   const Bytes compressed = detail::compress(options_.compression, chunk_.records);

@@ -39,6 +39,9 @@ class Writer {
   // Throws std::invalid_argument for an unknown channel, std::logic_error when not open.
   void write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns, uint64_t publish_time_ns,
              const std::byte* data, size_t size);
+  // Compresses and writes the open chunk now (no-op when it is empty), so every message written
+  // so far is readable from the file, e.g. before acknowledging the end of a run.
+  void finish_chunk();
   // Writes the last chunk, DataEnd, summary, footer and closing magic. Idempotent.
   void close();
   bool is_open() const;

@@ -13,7 +13,8 @@ vars:
 processes:
   - name: logger
     exec: pf-logger
-    args: ["--ready-topics", "pf/sim/truth,pf/vehicle/imu,pf/mocap/pose,pf/setpoint,pf/vehicle/command,pf/controller/status,pf/lockstep/clock"]
+    # CSV files in RUN_DIR/logger and the whole flight in RUN_DIR/recording.mcap
+    args: ["--format", "both", "--ready-topics", "pf/sim/truth,pf/vehicle/imu,pf/mocap/pose,pf/setpoint,pf/vehicle/command,pf/controller/status,pf/lockstep/clock"]
   - name: controller
     exec: pf-controller
     args: ["--clock", "lockstep", "--profile", "${profile}"]

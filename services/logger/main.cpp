@@ -1,13 +1,17 @@
 // pf-logger: records the passiflight topics (one CSV file per topic plus summary.json) and
 // answers the lockstep END handshake once everything of the run is on disk.
+#include <cstdint>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include <spdlog/spdlog.h>
 
 #include "dds/app.hpp"
 #include "logger/csv_format.hpp"
+#include "logger/mcap_sink.hpp"
 #include "logger/recorder.hpp"
+#include "mcap/types.hpp"
 
 namespace {
 
@@ -15,6 +19,13 @@ std::string default_out_dir() {
     const char* run_dir = std::getenv("PF_RUN_DIR");
     if (run_dir != nullptr && *run_dir != '\0') return std::string(run_dir) + "/logger";
     return "./pf-logger-out";
+}
+
+// $PF_RUN_DIR/recording.mcap when launched, else beside the CSV files.
+std::string default_mcap_path(const std::string& out_dir) {
+    const char* run_dir = std::getenv("PF_RUN_DIR");
+    if (run_dir != nullptr && *run_dir != '\0') return std::string(run_dir) + "/recording.mcap";
+    return out_dir + "/recording.mcap";
 }
 
 std::string help_footer() {
@@ -29,6 +40,9 @@ std::string help_footer() {
            "Writes in --out DIR, one CSV per recorded topic (header = IDL fields; double[3] -> "
            "_x,_y,_z; double[4] -> _w,_x,_y,_z; %.17g doubles):\n" +
            files +
+           "  recording.mcap (--mcap): one omgidl schema per type (the IDL text), one cdr channel "
+           "per topic with its reader QoS as metadata, log time = receive time, publish time = DDS "
+           "source timestamp; the open chunk is completed before the END ack\n"
            "  summary.json  {\"topics\": {topic: {\"count\", \"file\"}}, \"duration_wall_s\"}, "
            "rewritten every 3 s and on exit\n"
            "Publishes: pf/health (node pf-logger), pf/lockstep/ack (node logger) after a lockstep "
@@ -43,6 +57,10 @@ int main(int argc, char** argv) {
     std::string topic_regex;
     std::string ready_topics;
     bool exit_on_end = false;
+    std::string format = "both";
+    std::string mcap_path;
+    std::string compression = "zstd";
+    std::uint64_t chunk_size = 1 << 20;
 
     CLI::App app{"pf-logger: records passiflight topics to CSV files and summary.json"};
     pf::dds::add_common_options(app, common);
@@ -57,6 +75,18 @@ int main(int argc, char** argv) {
                    "comma-separated topics whose readers must each match a writer before pf/health "
                    "says READY (default: ready at once)")
         ->type_name("LIST");
+    app.add_option("--format", format, "what to write: csv files, an mcap file, or both")
+        ->check(CLI::IsMember({"csv", "mcap", "both"}))
+        ->capture_default_str();
+    app.add_option("--mcap", mcap_path, "MCAP file (default $PF_RUN_DIR/recording.mcap, else OUT_DIR/recording.mcap)")
+        ->type_name("FILE");
+    app.add_option("--compression", compression, "MCAP chunk compression")
+        ->check(CLI::IsMember({"zstd", "lz4", "none"}))
+        ->capture_default_str();
+    app.add_option("--chunk-size", chunk_size, "MCAP chunk size in bytes (uncompressed) before it is written")
+        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))
+        ->type_name("BYTES")
+        ->capture_default_str();
     app.add_flag("--exit-on-end", exit_on_end, "exit 0 after acknowledging the lockstep END");
     app.footer(help_footer());
     CLI11_PARSE(app, argc, argv);
@@ -71,6 +101,20 @@ int main(int argc, char** argv) {
         options.out_dir = out_dir;
         options.topic_regex = topic_regex;
         options.ready_topics = pf::logger::split_topic_list(ready_topics);
+        options.write_csv = format != "mcap";
+        std::shared_ptr<pf::logger::McapRecording> mcap;
+        if (format != "csv") {
+            if (mcap_path.empty()) mcap_path = default_mcap_path(out_dir);
+            pf::mcap::WriterOptions writer_options;
+            writer_options.profile = "passiflight";
+            writer_options.library = "pf-logger";
+            writer_options.compression = compression == "none"  ? pf::mcap::Compression::None
+                                         : compression == "lz4" ? pf::mcap::Compression::Lz4
+                                                                : pf::mcap::Compression::Zstd;
+            writer_options.chunk_size = chunk_size;
+            mcap = std::make_shared<pf::logger::McapRecording>(mcap_path, writer_options);
+            options.extra_sinks.push_back(pf::logger::mcap_sink_factory(mcap));
+        }
         pf::logger::Recorder recorder(options);
         pf::dds::HealthPublisher health(recorder.participant(), common.vehicle, pf::logger::kLoggerNodeName);
         health.set(pf::msg::HEALTH_STARTING, "waiting for writers on: " + ready_topics);
@@ -91,6 +135,10 @@ int main(int argc, char** argv) {
 
         health.set(pf::msg::HEALTH_STOPPING, "shutting down");
         recorder.finish();
+        if (mcap) {
+            mcap->close();
+            spdlog::info("closed {}", mcap->path().string());
+        }
         spdlog::info("stopped: {} samples recorded in {}", recorder.total_count(), out_dir);
         return 0;
     });

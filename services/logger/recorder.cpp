@@ -6,6 +6,7 @@
 #include <cstring>
 #include <ctime>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <stdexcept>
 #include <type_traits>
@@ -26,6 +27,12 @@ std::uint64_t realtime_ns() {
     ::clock_gettime(CLOCK_REALTIME, &now);
     return static_cast<std::uint64_t>(now.tv_sec) * 1'000'000'000ull +
            static_cast<std::uint64_t>(now.tv_nsec);
+}
+
+std::uint64_t source_time_ns(const eprosima::fastdds::dds::SampleInfo& info) {
+    const auto& t = info.source_timestamp;
+    if (t.seconds() < 0) return 0;
+    return static_cast<std::uint64_t>(t.seconds()) * 1'000'000'000ull + t.nanosec();
 }
 
 bool contains(const std::vector<std::string>& list, const std::string& item) {
@@ -65,6 +72,7 @@ struct Recorder::Channel {
     std::mutex mutex;  // serializes sink calls: DDS callback vs flushes
     std::vector<std::unique_ptr<TopicSink>> sinks;
     bool write_failed = false;  // an I/O error was logged already
+    std::map<eprosima::fastrtps::rtps::GUID_t, eprosima::fastrtps::rtps::SequenceNumber_t> last_sequence;
 
     std::atomic<std::uint64_t> count{0};
     std::atomic<std::uint64_t> vehicle_count{0};  // samples of options.vehicle
@@ -127,7 +135,7 @@ Recorder::Recorder(RecorderOptions options)
         throw std::runtime_error("cannot create output directory " + options_.out_dir.string() + ": " +
                                  (error ? error.message() : std::string("not a directory")));
     }
-    sink_factories_.push_back(csv_sink_factory(options_.out_dir));
+    if (options_.write_csv) sink_factories_.push_back(csv_sink_factory(options_.out_dir));
     for (auto& factory : options_.extra_sinks) sink_factories_.push_back(factory);
 
     // Files first, so an unwritable directory fails before any DDS entity exists.
@@ -159,16 +167,19 @@ template <class PubSubType>
 void Recorder::subscribe(Channel& channel) {
     using Message = typename PubSubType::type;
     Channel* target = &channel;
-    std::function<void(const Message&)> callback;
+    using Info = eprosima::fastdds::dds::SampleInfo;
+    std::function<void(const Message&, const Info&)> callback;
     if constexpr (std::is_same_v<Message, pf::msg::LockstepClock>) {
-        callback = [this, target](const Message& m) {
-            on_sample(*target, &m);
+        callback = [this, target](const Message& m, const Info& info) {
+            on_sample(*target, &m, info);
             on_clock(m);
         };
     } else {
-        callback = [this, target](const Message& m) { on_sample(*target, &m); };
+        callback = [this, target](const Message& m, const Info& info) {
+            on_sample(*target, &m, info);
+        };
     }
-    auto reader = participant_->make_reader<PubSubType>(channel.topic, std::move(callback));
+    auto reader = participant_->make_reader_with_info<PubSubType>(channel.topic, std::move(callback));
     channel.matched = [reader] { return reader.matched(); };
 }
 
@@ -180,12 +191,20 @@ Recorder::~Recorder() {
     }
 }
 
-void Recorder::on_sample(Channel& channel, const void* message) {
+void Recorder::on_sample(Channel& channel, const void* message, const eprosima::fastdds::dds::SampleInfo& info) {
     if (!channel.recorded) return;
     const std::uint64_t received = realtime_ns();
     {
         std::lock_guard<std::mutex> lock(channel.mutex);
-        const RecordedSample sample{message, received, channel.count.load()};
+        // Fast DDS hands the logger's own samples (health, ack) to its readers twice (intra-process
+        // and through the transport); a writer's sequence numbers only grow, so a repeat is a copy.
+        const auto& identity = info.sample_identity;
+        auto [last, first_from_writer] = channel.last_sequence.try_emplace(identity.writer_guid(), identity.sequence_number());
+        if (!first_from_writer) {
+            if (identity.sequence_number() <= last->second) return;
+            last->second = identity.sequence_number();
+        }
+        const RecordedSample sample{message, received, channel.count.load(), source_time_ns(info)};
         for (auto& sink : channel.sinks) {
             try {
                 sink->write(sample);
@@ -296,6 +315,7 @@ void Recorder::answer_end(const EndRequest& request) {
     }
     try {
         flush_all();
+        commit_all();
         write_summary();
     } catch (const std::exception& e) {
         spdlog::error("{}", e.what());
@@ -323,6 +343,21 @@ void Recorder::flush_all() {
         for (auto& sink : c->sinks) {
             try {
                 sink->flush();
+            } catch (const std::exception& e) {
+                if (first_error.empty()) first_error = e.what();
+            }
+        }
+    }
+    if (!first_error.empty()) throw std::runtime_error(first_error);
+}
+
+void Recorder::commit_all() {
+    std::string first_error;
+    for (auto& c : channels_) {
+        std::lock_guard<std::mutex> lock(c->mutex);
+        for (auto& sink : c->sinks) {
+            try {
+                sink->commit();
             } catch (const std::exception& e) {
                 if (first_error.empty()) first_error = e.what();
             }

@@ -35,6 +35,7 @@ struct RecorderOptions {
     std::chrono::milliseconds summary_period{3'000};
     // Extra sinks beside the CSV files (e.g. MCAP), one instance per recorded topic.
     std::vector<SinkFactory> extra_sinks;
+    bool write_csv = true;  // false: only extra_sinks (summary.json is still written)
 };
 
 // Topics the pattern selects, in kAllTopics order. Throws std::invalid_argument on a bad pattern
@@ -86,12 +87,13 @@ private:
 
     template <class PubSubType>
     void subscribe(Channel& channel);
-    void on_sample(Channel& channel, const void* message);
+    void on_sample(Channel& channel, const void* message, const eprosima::fastdds::dds::SampleInfo& info);
     void on_clock(const pf::msg::LockstepClock& clock);
     void run_worker();
     void answer_end(const EndRequest& request);
     std::vector<std::string> end_shortfalls(const EndRequest& request) const;
     void flush_all();
+    void commit_all();
     void write_summary() const;
     Channel* channel(const std::string& topic) const;
 

@@ -14,6 +14,7 @@ struct RecordedSample {
     const void* message;       // points to codec.topic()'s message type
     std::uint64_t receive_ns;  // CLOCK_REALTIME when the logger got it (CSV ignores it)
     std::uint64_t index;       // 0-based arrival index within the topic
+    std::uint64_t source_ns = 0;  // DDS source timestamp (writer's CLOCK_REALTIME), 0 if unknown
 };
 
 class TopicSink {
@@ -23,6 +24,9 @@ public:
     virtual void write(const RecordedSample& sample) = 0;
     // Pushes buffered data to the OS. Throws on an I/O failure.
     virtual void flush() = 0;
+    // Makes every sample written so far readable by another process (the END handshake calls
+    // it before acknowledging). A sink that buffers beyond flush() (an MCAP chunk) overrides it.
+    virtual void commit() { flush(); }
 };
 
 // Makes the sink of one topic; called once per recorded topic when the recorder starts, so a

@@ -1,0 +1,74 @@
+#pragma once
+// The MCAP output of pf-logger: one file shared by every topic (pf_mcap's Writer locks itself),
+// one schema per DDS type carrying the IDL text, one "cdr" channel per topic whose metadata holds
+// the topic's reader QoS, log time = receive time, publish time = DDS source timestamp.
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "logger/topic_sink.hpp"
+#include "mcap/writer.hpp"
+
+namespace pf::logger {
+
+// The whole text of idl/passiflight.idl (path baked in at build time). Throws naming the path.
+std::string passiflight_idl_text();
+
+// Samples are queued and written (chunks compressed) by a thread of its own, so a DDS listener
+// never waits for zstd: a stalled listener makes writers with a bounded history drop samples.
+class McapRecording {
+public:
+    // Creates (truncates) the file. Throws std::runtime_error naming the path.
+    McapRecording(const std::filesystem::path& path, mcap::WriterOptions options);
+    ~McapRecording();  // close()s, logging a failure
+    McapRecording(const McapRecording&) = delete;
+    McapRecording& operator=(const McapRecording&) = delete;
+
+    // Schema of the codec's type (added once per type) and a new channel for its topic.
+    std::uint16_t add_channel(const TopicCodec& codec);
+    void write(std::uint16_t channel, std::uint64_t sequence, std::uint64_t log_time_ns,
+               std::uint64_t publish_time_ns, std::vector<std::uint8_t> cdr);
+    // Waits until every queued sample is in the file, then completes the open chunk: every
+    // sample written so far becomes readable. Throws the first write error, if any.
+    void commit();
+    // Drains the queue, writes summary and footer; idempotent.
+    void close();
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    struct Pending {
+        std::uint16_t channel;
+        std::uint32_t sequence;
+        std::uint64_t log_time_ns;
+        std::uint64_t publish_time_ns;
+        std::vector<std::uint8_t> cdr;
+    };
+    void drain();
+    void wait_drained();
+    void rethrow_error();
+
+    std::filesystem::path path_;
+    std::string idl_;
+    mcap::Writer writer_;
+
+    std::mutex queue_mutex_;
+    std::condition_variable queue_changed_;
+    std::deque<Pending> queue_;
+    std::size_t in_flight_ = 0;  // taken from the queue, not yet in the writer
+    bool stopping_ = false;
+    std::string error_;  // first write failure
+    std::thread drainer_;
+    std::mutex schemas_mutex_;
+    std::map<std::string, std::uint16_t> schema_ids_;  // DDS type name -> schema id
+};
+
+SinkFactory mcap_sink_factory(std::shared_ptr<McapRecording> recording);
+
+}  // namespace pf::logger

@@ -1,0 +1,18 @@
+# pf_recording_tests: the MCAP recording end to end (independent reader, nothing lost, damaged
+# files, killed logger). Multi-process; DDS domains 140..146.
+add_executable(pf_recording_tests
+  recording_tests.cpp
+  csv_table.cpp
+  ${PROJECT_SOURCE_DIR}/tests/integration/stack_harness.cpp)
+target_include_directories(pf_recording_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
+target_link_libraries(pf_recording_tests PRIVATE pf_mcap GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
+target_compile_definitions(pf_recording_tests PRIVATE
+  PF_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  PF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PF_RECORDING_NODE_DEPS="${CMAKE_BINARY_DIR}/recording_node_deps")
+# The programs the tests run.
+add_dependencies(pf_recording_tests pf-launch pf-logger pf-plant pf-mocap pf-setpoint pf-controller pf-bag)
+# RUN_SERIAL: in lockstep the plant does not wait for the logger, and the writers keep only a
+# bounded history (KEEP_LAST, profiles.xml), so a logger starved of CPU by parallel tests can
+# really lose samples; the "nothing lost" check is meant for a machine that is not oversubscribed.
+gtest_discover_tests(pf_recording_tests PROPERTIES LABELS integration TIMEOUT 900 RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
