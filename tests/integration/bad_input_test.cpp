@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 
 #include <condition_variable>
+#include <functional>
+#include <optional>
 #include <mutex>
 
 #include "dds/app.hpp"
@@ -53,6 +55,15 @@ TEST(BadInput, NanSetpointAtRunTimeIsDroppedCountedAndTheLastValidOneKept) {
   posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   ASSERT_EQ(posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
+  // Whatever assertion returns early, the child we started is stopped (by its PID).
+  struct StopChild {
+    pid_t pid;
+    ~StopChild() {
+      if (pid <= 0) return;
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  } guard{pid};
 
   {
     pf::dds::Participant p(130, "bad-input-test");
@@ -77,7 +88,9 @@ TEST(BadInput, NanSetpointAtRunTimeIsDroppedCountedAndTheLastValidOneKept) {
       s.position({x, 0.0, 1.0});
       setpoints.write(s);
     };
-    auto pose_and_wait = [&](uint64_t stamp) {
+    // Set-points and poses travel on different topics and may arrive in either order, and a pose
+    // before the first set-point produces no status: poll with a bounded wait per pose.
+    auto status_after_pose = [&](uint64_t stamp) -> std::optional<pf::msg::ControllerStatus> {
       pf::msg::MocapPose pose;
       pose.vehicle_id(1);
       pose.stamp_ns(stamp);
@@ -88,27 +101,35 @@ TEST(BadInput, NanSetpointAtRunTimeIsDroppedCountedAndTheLastValidOneKept) {
       lock.unlock();
       poses.write(pose);
       lock.lock();
-      EXPECT_TRUE(cv.wait_for(lock, std::chrono::seconds(30), [&] { return statuses.size() > before; }));
+      if (!cv.wait_for(lock, std::chrono::seconds(1), [&] { return statuses.size() > before; })) return std::nullopt;
       return statuses.back();
     };
+    auto poll_until = [&](uint64_t first_stamp, const std::function<bool(const pf::msg::ControllerStatus&)>& done) {
+      std::optional<pf::msg::ControllerStatus> last;
+      for (uint64_t i = 0; i < 120; ++i) {
+        if (auto st = status_after_pose(first_stamp + i)) {
+          last = st;
+          if (done(*st)) break;
+        }
+      }
+      return last;
+    };
     send_setpoint(0.5, 0);
-    // A set-point and a pose travel on different topics: poll until the set-point took effect.
-    pf::msg::ControllerStatus st;
-    for (int i = 0; i < 300; ++i) {
-      st = pose_and_wait(1000 + i);
-      if (st.position_error()[0] == -0.5) break;
-    }
-    ASSERT_EQ(st.position_error()[0], -0.5);
+    auto st = poll_until(1000, [](const auto& s) { return s.position_error()[0] == -0.5; });
+    ASSERT_TRUE(st.has_value()) << "the controller never reported a status";
+    ASSERT_EQ(st->position_error()[0], -0.5);
     send_setpoint(std::nan(""), 1);
     send_setpoint(std::numeric_limits<double>::infinity(), 2);
-    for (int i = 0; i < 300 && st.setpoints_rejected() < 2; ++i) st = pose_and_wait(2000 + i);
-    EXPECT_EQ(st.setpoints_rejected(), 2u);
-    EXPECT_EQ(st.position_error()[0], -0.5) << "the last valid set-point (x = 0.5) must stay in force";
-    EXPECT_TRUE(std::isfinite(st.thrust()));
+    st = poll_until(2000, [](const auto& s) { return s.setpoints_rejected() >= 2; });
+    ASSERT_TRUE(st.has_value());
+    EXPECT_EQ(st->setpoints_rejected(), 2u);
+    EXPECT_EQ(st->position_error()[0], -0.5) << "the last valid set-point (x = 0.5) must stay in force";
+    EXPECT_TRUE(std::isfinite(st->thrust()));
   }
   kill(pid, SIGTERM);
   int status = 0;
   waitpid(pid, &status, 0);
+  guard.pid = 0;
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "pf-controller did not shut down cleanly";
   const std::string text = read_file(log);
   EXPECT_NE(text.find("dropped invalid set-point seq 1"), std::string::npos) << text;
