@@ -8,6 +8,8 @@
 #include <iterator>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
 #include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
@@ -104,13 +106,30 @@ Participant::~Participant() { close(); }
 void Participant::close() {
     std::lock_guard<std::mutex> lock(close_mutex_);
     if (participant_ == nullptr) return;
+    std::vector<fdds::DataWriter*> writers;
     for (auto& endpoint : endpoints_) {
         if (auto* writer_state = dynamic_cast<detail::WriterState*>(endpoint.get())) {
-            writer_state->writer.store(nullptr);
+            if (auto* w = writer_state->writer.exchange(nullptr)) writers.push_back(w);
         }
     }
     // After the handles went inert, so no write can land after the counts were taken.
     write_published_counts();
+    // A service that ends with the run (lockstep END) would otherwise take its last samples with
+    // it: a reliable reader that is behind (a busy recorder) can only be repaired from the
+    // writer's history, which deleting the writer destroys. Bounded, so a hung peer cannot keep
+    // a stopping process alive.
+    const auto linger_until = std::chrono::steady_clock::now() + kCloseLinger;
+    for (auto* w : writers) {
+        const auto left = std::chrono::duration<double>(linger_until - std::chrono::steady_clock::now()).count();
+        if (left <= 0.0) break;
+        const auto seconds = static_cast<std::int32_t>(left);
+        const auto nanos = static_cast<std::uint32_t>((left - seconds) * 1e9);
+        if (w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(seconds, nanos)) != ReturnCode_t::RETCODE_OK) {
+            spdlog::warn("closing: {} still unacknowledged by a reader after {} ms; its last samples may be lost",
+                         w->get_topic()->get_name(),
+                         std::chrono::duration_cast<std::chrono::milliseconds>(kCloseLinger).count());
+        }
+    }
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     participant_ = nullptr;

@@ -60,6 +60,10 @@ class ReaderState final : public EndpointState,
                           public eprosima::fastdds::dds::DataReaderListener {
 public:
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+        // Fast DDS may call this from several receive threads (SHM, UDP) at once; without the
+        // lock two of them could take consecutive samples and hand them on in the wrong order.
+        // Recursive: a callback that writes can re-enter through intra-process delivery.
+        std::lock_guard<std::recursive_mutex> lock(take_mutex_);
         T sample;
         eprosima::fastdds::dds::SampleInfo info;
         while (reader->take_next_sample(&sample, &info) ==
@@ -88,6 +92,9 @@ public:
     std::function<void(const T&)> on_sample;
     // Set instead of on_sample by make_reader_with_info (source timestamp etc.).
     std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> on_sample_with_info;
+
+private:
+    std::recursive_mutex take_mutex_;
 };
 
 }  // namespace detail
@@ -147,7 +154,10 @@ public:
     ~Participant();
     // Deletes every DDS entity now, so no callback runs after this returns (idempotent). Owners
     // of callback targets call it before those targets are destroyed; handles become inert.
+    // Before deleting, waits up to kCloseLinger in all for matched reliable readers to
+    // acknowledge every sample written.
     void close();
+    static constexpr std::chrono::milliseconds kCloseLinger{3000};
     Participant(const Participant&) = delete;
     Participant& operator=(const Participant&) = delete;
 

@@ -29,7 +29,9 @@
       <transport_id>pf_shm</transport_id>
       <type>SHM</type>
       <segment_size>8388608</segment_size>
-      <port_queue_capacity>512</port_queue_capacity>
+      <!-- messages a reader's port holds before new ones are dropped (and repaired later): the
+           recorder window lets ~7 messages x 128 steps queue up -->
+      <port_queue_capacity>2048</port_queue_capacity>
     </transport_descriptor>
   </transport_descriptors>
 
@@ -86,7 +88,7 @@
     </rtps>
   </participant>
 
-  <!-- pf/mocap/pose: reliable, transient_local, KEEP_LAST 64; transient_local so a logger that matches slightly late still gets early samples -->
+  <!-- pf/mocap/pose: reliable, transient_local, KEEP_LAST 4096; transient_local so a logger that matches slightly late still gets early samples -->
   <!-- State and command topics keep 4096 samples per vehicle on both sides: a recorder that falls
        behind under load (a loaded 2-core CI machine) then still receives every sample instead of
        having the oldest overwritten (KEEP_LAST); at the lockstep rate that is seconds of slack. -->
@@ -127,7 +129,7 @@
     </qos>
   </data_reader>
 
-  <!-- pf/vehicle/imu: reliable, transient_local, KEEP_LAST 64 -->
+  <!-- pf/vehicle/imu: reliable, transient_local, KEEP_LAST 4096 -->
   <data_writer profile_name="pf/vehicle/imu">
     <topic>
       <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
@@ -165,7 +167,7 @@
     </qos>
   </data_reader>
 
-  <!-- pf/vehicle/command: reliable, transient_local, KEEP_LAST 64 -->
+  <!-- pf/vehicle/command: reliable, transient_local, KEEP_LAST 4096 -->
   <data_writer profile_name="pf/vehicle/command">
     <topic>
       <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
@@ -203,7 +205,7 @@
     </qos>
   </data_reader>
 
-  <!-- pf/controller/status: reliable, transient_local, KEEP_LAST 64 -->
+  <!-- pf/controller/status: reliable, transient_local, KEEP_LAST 4096 -->
   <data_writer profile_name="pf/controller/status">
     <topic>
       <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
@@ -241,7 +243,7 @@
     </qos>
   </data_reader>
 
-  <!-- pf/sim/truth: reliable, transient_local, KEEP_LAST 64 -->
+  <!-- pf/sim/truth: reliable, transient_local, KEEP_LAST 4096 -->
   <data_writer profile_name="pf/sim/truth">
     <topic>
       <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
@@ -390,14 +392,16 @@
     </qos>
   </data_reader>
 
-  <!-- pf/lockstep/clock: reliable, transient_local, KEEP_LAST 16 -->
+  <!-- pf/lockstep/clock: reliable, transient_local, KEEP_LAST 1024: the recorder may trail the
+       plant by up to the plant's recorder window (128 steps, 2-3 clocks each) and must still get
+       every clock sample -->
   <data_writer profile_name="pf/lockstep/clock">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>512</max_samples>
+        <max_samples>32768</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>16</max_samples_per_instance>
+        <max_samples_per_instance>1024</max_samples_per_instance>
         <allocated_samples>16</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -413,11 +417,11 @@
   </data_writer>
   <data_reader profile_name="pf/lockstep/clock">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>512</max_samples>
+        <max_samples>32768</max_samples>
         <max_instances>32</max_instances>
-        <max_samples_per_instance>16</max_samples_per_instance>
+        <max_samples_per_instance>1024</max_samples_per_instance>
         <allocated_samples>16</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -428,14 +432,15 @@
     </qos>
   </data_reader>
 
-  <!-- pf/lockstep/ack: reliable, transient_local, KEEP_LAST 16; keyed by (vehicle, node) -->
+  <!-- pf/lockstep/ack: reliable, transient_local, KEEP_LAST 1024 per (vehicle, node), for the same
+       reason as the clock: one ack per sensor and step -->
   <data_writer profile_name="pf/lockstep/ack">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>4096</max_samples>
-        <max_instances>256</max_instances>
-        <max_samples_per_instance>16</max_samples_per_instance>
+        <max_samples>65536</max_samples>
+        <max_instances>64</max_instances>
+        <max_samples_per_instance>1024</max_samples_per_instance>
         <allocated_samples>16</allocated_samples>
       </resourceLimitsQos>
     </topic>
@@ -451,11 +456,11 @@
   </data_writer>
   <data_reader profile_name="pf/lockstep/ack">
     <topic>
-      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <historyQos><kind>KEEP_LAST</kind><depth>1024</depth></historyQos>
       <resourceLimitsQos>
-        <max_samples>4096</max_samples>
-        <max_instances>256</max_instances>
-        <max_samples_per_instance>16</max_samples_per_instance>
+        <max_samples>65536</max_samples>
+        <max_instances>64</max_instances>
+        <max_samples_per_instance>1024</max_samples_per_instance>
         <allocated_samples>16</allocated_samples>
       </resourceLimitsQos>
     </topic>

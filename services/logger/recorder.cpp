@@ -154,6 +154,11 @@ Recorder::Recorder(RecorderOptions options)
         });
     }
     write_summary();
+    truth_channel_ = channel(dds::kSimTruth);
+    imu_channel_ = channel(dds::kImu);
+    command_channel_ = channel(dds::kCommand);
+    mocap_channel_ = channel(dds::kMocapPose);
+    setpoint_channel_ = channel(dds::kSetpoint);
 
     participant_ = std::make_unique<dds::Participant>(options_.domain, kLoggerNodeName);
     ack_writer_ = participant_->make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
@@ -216,6 +221,7 @@ void Recorder::on_sample(Channel& channel, const void* message, const eprosima::
         channel.count.fetch_add(1);
         if (channel.codec->vehicle_id(message) == options_.vehicle) channel.vehicle_count.fetch_add(1);
     }
+    if (progress_pending_.load()) advance_progress();
     // Only an END handshake waits on counts; checked after the increment so the waiter, which
     // raises the flag before testing the counts, cannot miss this sample.
     if (end_waiting_.load()) {
@@ -224,8 +230,43 @@ void Recorder::on_sample(Channel& channel, const void* message, const eprosima::
     }
 }
 
+void Recorder::queue_progress(const pf::msg::LockstepClock& clock) {
+    {
+        std::lock_guard<std::mutex> lock(progress_queue_mutex_);
+        // Re-sent clocks repeat a step; steps only grow.
+        if (last_queued_step_ && clock.step() <= *last_queued_step_) return;
+        last_queued_step_ = clock.step();
+        unrecorded_steps_.push_back(EndRequest{clock.step(), clock.mocap_count(), clock.setpoint_count()});
+        progress_pending_.store(true);
+    }
+    advance_progress();
+}
+
+void Recorder::advance_progress() {
+    std::optional<std::uint64_t> ack_step;
+    {
+        std::lock_guard<std::mutex> lock(progress_queue_mutex_);
+        std::optional<std::uint64_t> through;
+        while (!unrecorded_steps_.empty() && recorded_through(unrecorded_steps_.front())) {
+            through = unrecorded_steps_.front().step;
+            unrecorded_steps_.pop_front();
+        }
+        progress_pending_.store(!unrecorded_steps_.empty());
+        if (through && (!last_progress_ack_ || *through >= *last_progress_ack_ + kProgressAckEvery)) {
+            last_progress_ack_ = through;
+            ack_step = through;
+        }
+    }
+    if (ack_step) send_ack(*ack_step, "recorded through");
+}
+
 void Recorder::on_clock(const pf::msg::LockstepClock& clock) {
-    if (clock.phase() != pf::msg::PHASE_END || clock.vehicle_id() != options_.vehicle) return;
+    if (clock.vehicle_id() != options_.vehicle) return;
+    if (clock.phase() == pf::msg::PHASE_CONTROL) {
+        queue_progress(clock);
+        return;
+    }
+    if (clock.phase() != pf::msg::PHASE_END) return;
     {
         std::lock_guard<std::mutex> lock(progress_mutex_);
         // The plant re-sends END until it sees an ack: answer each step once.
@@ -275,6 +316,18 @@ void Recorder::run_worker() {
     }
 }
 
+bool Recorder::recorded_through(const EndRequest& request) const {
+    const std::pair<const Channel*, std::uint64_t> needed[] = {
+        {truth_channel_, request.step + 1}, {imu_channel_, request.step + 1},
+        {command_channel_, request.step},   {mocap_channel_, request.mocap_count},
+        {setpoint_channel_, request.setpoint_count},
+    };
+    for (const auto& [c, want] : needed) {
+        if (c != nullptr && c->recorded && c->vehicle_count.load() < want) return false;
+    }
+    return true;
+}
+
 std::vector<std::string> Recorder::end_shortfalls(const EndRequest& request) const {
     const std::pair<const char*, std::uint64_t> needed[] = {
         {dds::kSimTruth, request.step + 1}, {dds::kImu, request.step + 1},
@@ -320,20 +373,23 @@ void Recorder::answer_end(const EndRequest& request) {
     } catch (const std::exception& e) {
         spdlog::error("{}", e.what());
     }
-    pf::msg::LockstepAck ack;
-    ack.vehicle_id(options_.vehicle);
-    ack.node(kLoggerAckNode);
-    ack.step(request.step);
-    ack.published_count(total_count());
-    if (!ack_writer_.write(ack)) spdlog::warn("lockstep END step {}: DDS refused the ack", request.step);
-    spdlog::info("lockstep END step {}: {} samples recorded and flushed, acknowledged", request.step,
-                 ack.published_count());
+    send_ack(request.step, "END");
+    spdlog::info("lockstep END step {}: {} samples recorded and flushed, acknowledged", request.step, total_count());
     {
         std::lock_guard<std::mutex> lock(progress_mutex_);
         end_in_progress_.reset();
         end_acked_ = request.step;
     }
     progress_.notify_all();
+}
+
+void Recorder::send_ack(std::uint64_t step, const char* why) {
+    pf::msg::LockstepAck ack;
+    ack.vehicle_id(options_.vehicle);
+    ack.node(kLoggerAckNode);
+    ack.step(step);
+    ack.published_count(total_count());
+    if (!ack_writer_.write(ack)) spdlog::warn("lockstep {} step {}: DDS refused the ack", why, step);
 }
 
 void Recorder::flush_all() {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -23,6 +24,10 @@ namespace pf::logger {
 inline constexpr const char* kLoggerNodeName = "pf-logger";  // participant and pf/health node
 inline constexpr const char* kLoggerAckNode = "logger";      // LockstepAck.node
 inline constexpr const char* kSummaryFileName = "summary.json";
+// In lockstep the logger also acks "recorded everything through step s" (LockstepAck.step = s)
+// every this many steps, so a plant with a recorder window never runs further ahead than the
+// DDS histories can hold (see the plant's lockstep.recorder_window_steps).
+inline constexpr std::uint64_t kProgressAckEvery = 16;
 
 struct RecorderOptions {
     std::uint32_t domain = 0;
@@ -92,6 +97,10 @@ private:
     void run_worker();
     void answer_end(const EndRequest& request);
     std::vector<std::string> end_shortfalls(const EndRequest& request) const;
+    bool recorded_through(const EndRequest& request) const;
+    void queue_progress(const pf::msg::LockstepClock& clock);
+    void advance_progress();
+    void send_ack(std::uint64_t step, const char* why);
     void flush_all();
     void commit_all();
     void write_summary() const;
@@ -102,6 +111,12 @@ private:
     std::vector<SinkFactory> sink_factories_;
     std::chrono::steady_clock::time_point started_;
     std::vector<std::unique_ptr<Channel>> channels_;
+    // The channels a lockstep step's completeness is judged by (null when not read).
+    const Channel* truth_channel_ = nullptr;
+    const Channel* imu_channel_ = nullptr;
+    const Channel* command_channel_ = nullptr;
+    const Channel* mocap_channel_ = nullptr;
+    const Channel* setpoint_channel_ = nullptr;
 
     // Guards the handshake state below; also what the worker sleeps on.
     mutable std::mutex progress_mutex_;
@@ -111,6 +126,13 @@ private:
     std::optional<std::uint64_t> end_acked_;
     bool stopping_ = false;
     std::atomic<bool> end_waiting_{false};  // an END handshake is counting samples
+
+    // Lockstep progress: CONTROL steps seen but not yet fully recorded, oldest first.
+    std::mutex progress_queue_mutex_;
+    std::deque<EndRequest> unrecorded_steps_;
+    std::optional<std::uint64_t> last_queued_step_;
+    std::optional<std::uint64_t> last_progress_ack_;
+    std::atomic<bool> progress_pending_{false};
 
     std::mutex finish_mutex_;
     bool finished_ = false;

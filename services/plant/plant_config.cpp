@@ -68,10 +68,11 @@ PlantConfig load_plant_config(const std::string& path) {
   root.read("seed", c.seed);
   if (root.has("lockstep")) {
     const auto l = root.child("lockstep");
-    l.require_keys_within({"sensors", "wait_for", "end_ack_from", "start_timeout_s", "step_timeout_s"});
+    l.require_keys_within({"sensors", "wait_for", "end_ack_from", "recorder_window_steps", "start_timeout_s", "step_timeout_s"});
     c.lockstep_sensors = read_names(l, "sensors", c.lockstep_sensors);
     c.wait_for = read_names(l, "wait_for", c.wait_for);
     c.end_ack_from = read_names(l, "end_ack_from", c.end_ack_from);
+    l.read("recorder_window_steps", c.recorder_window_steps);
     l.read("start_timeout_s", c.start_timeout_s, positive);
     l.read("step_timeout_s", c.step_timeout_s, positive);
   }

@@ -24,6 +24,10 @@ struct PlantConfig {
   std::vector<std::string> lockstep_sensors = {"mocap", "setpoint"};
   std::vector<std::string> wait_for = {"pf-controller", "pf-mocap", "pf-setpoint"};
   std::vector<std::string> end_ack_from;  // lockstep peers that must confirm the end (the logger)
+  // Lockstep: the plant never runs more than this many steps ahead of what the end_ack_from
+  // peers acknowledged as recorded, so a recorder that falls behind slows the run instead of
+  // losing samples once the DDS histories (1024 clocks, 4096 states) overflow. 0: no window.
+  uint64_t recorder_window_steps = 128;
   double start_timeout_s = 60.0;
   double step_timeout_s = 20.0;       // lockstep: a peer silent this long is fatal
   double command_timeout_s = 0.25;    // realtime: older commands are replaced by zero thrust

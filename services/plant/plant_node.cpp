@@ -91,7 +91,8 @@ void PlantNode::publish_clock(uint64_t step, uint8_t phase) {
   clock_writer_.write(clock_msg_);
 }
 
-bool PlantNode::wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who) {
+bool PlantNode::wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who,
+                              bool resend_clock) {
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.step_timeout_s);
   std::unique_lock lock(mutex_);
   while (!answered()) {
@@ -100,7 +101,7 @@ bool PlantNode::wait_answered(const std::function<bool()>& answered, const std::
       throw std::runtime_error("lockstep: no answer from " + who() + " for step " + std::to_string(clock_msg_.step()) +
                                " within " + std::to_string(config_.step_timeout_s) + " s");
     }
-    if (!cv_.wait_for(lock, kResendPeriod, answered)) {
+    if (!cv_.wait_for(lock, kResendPeriod, answered) && resend_clock) {
       lock.unlock();
       clock_writer_.write(clock_msg_);  // same sample again: peers answer duplicates idempotently
       lock.lock();
@@ -109,7 +110,7 @@ bool PlantNode::wait_answered(const std::function<bool()>& answered, const std::
   return true;
 }
 
-bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nodes) {
+bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock) {
   auto silent = [&] {
     std::string list;
     for (const auto& n : nodes) {
@@ -118,7 +119,7 @@ bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nod
     }
     return list;
   };
-  return wait_answered([&] { return silent().empty(); }, silent);
+  return wait_answered([&] { return silent().empty(); }, silent, resend_clock);
 }
 
 std::optional<sim::ActuatorInput> PlantNode::wait_for_command(uint64_t step) {
@@ -149,7 +150,15 @@ int PlantNode::run_lockstep() {
   sim::ActuatorInput applied;
   const double dt = timing_.plant_dt_s();
   uint64_t last_report = 0;
+  const uint64_t window = config_.end_ack_from.empty() ? 0 : config_.recorder_window_steps;
   for (uint64_t k = 0; k < steps; ++k) {
+    // Checked every 16th step: the recorder acks every 16 (kProgressAckEvery), and the window
+    // then holds 16 steps more than configured at worst, far inside the histories. No clock
+    // re-send while waiting here: nobody lost a clock, and a re-sent CONTROL phase would make
+    // the controller publish its last command twice.
+    if (window > 0 && k > window && k % 16 == 0 && !wait_for_acks(k - window, config_.end_ack_from, false)) {
+      return 0;
+    }
     publish_state(k, applied);
     publish_clock(k, pf::msg::PHASE_SENSE);
     if (!wait_for_acks(k, config_.lockstep_sensors)) return 0;

@@ -34,8 +34,9 @@ class PlantNode {
   // Lockstep waits: re-send the current clock sample while waiting, so a peer that matched late
   // (or a lost sample) cannot stall the run; give up after step_timeout_s.
   // `answered` and `who` run with mutex_ held.
-  bool wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who);
-  bool wait_for_acks(uint64_t step, const std::vector<std::string>& nodes);
+  bool wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who,
+                     bool resend_clock = true);
+  bool wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock = true);
   std::optional<sim::ActuatorInput> wait_for_command(uint64_t step);
 
   PlantConfig config_;

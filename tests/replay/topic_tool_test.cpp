@@ -14,6 +14,7 @@ namespace {
 
 class TopicTool : public ::testing::Test {
 protected:
+    explicit TopicTool(std::uint32_t domain = 155) : domain_(domain), participant_{domain, "replay-test-publisher"} {}
     void SetUp() override {
         dir_ = fresh_dir("topic");
         writer_ = participant_.make_writer<pf::msg::SetpointPubSubType>(pf::dds::kSetpoint);
@@ -38,14 +39,22 @@ protected:
     }
 
     std::filesystem::path dir_;
-    pf::dds::Participant participant_{155, "replay-test-publisher"};
+    std::uint32_t domain_;
+    pf::dds::Participant participant_;
     pf::dds::Writer<pf::msg::Setpoint> writer_;
     std::atomic<bool> stop_{false};
     std::thread publisher_;
 };
 
-TEST_F(TopicTool, ListShowsTopicTypeAndWriter) {
-    const auto r = run({bin("pf-topic"), "list", "--domain", "155", "--wait", "3"}, dir_, std::chrono::seconds(60));
+// Alone on its domain: ctest runs the other TopicTool tests, each with a publisher, beside it.
+class TopicList : public TopicTool {
+protected:
+    TopicList() : TopicTool(156) {}
+};
+
+TEST_F(TopicList, ListShowsTopicTypeAndWriter) {
+    const auto r = run({bin("pf-topic"), "list", "--domain", std::to_string(domain_), "--wait", "3"}, dir_,
+                       std::chrono::seconds(60));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("pf/setpoint [pf::msg::Setpoint] 1 writer, 0 readers"), std::string::npos) << r.out;
 }
