@@ -12,7 +12,8 @@ seed: 1
 lockstep:
   sensors: [mocap, setpoint]             # peers that acknowledge every sensing phase
   wait_for: [pf-controller, pf-mocap, pf-setpoint]
-  end_ack_from: []
+  end_ack_from: []                       # e.g. [logger]: it confirms the END once it holds everything
+  recorder_window_steps: 128             # never run further ahead of end_ack_from's progress acks (0: off)
   start_timeout_s: 60
   step_timeout_s: 20
 realtime:

@@ -434,6 +434,51 @@ TEST(Recorder, EndBeforeItsSamplesWaitsForThem) {
     expect_csv(dir.path() / "pf_setpoint.csv", setpoint);
 }
 
+// The plant's recorder window relies on this: an ack for step s means every sample the plant
+// and the controller published up to that step's CONTROL phase is recorded, and acks keep coming
+// (at least every kProgressAckEvery steps) as recording advances.
+TEST(Recorder, ProgressAcksNeverRunAheadOfWhatIsRecorded) {
+    TempDir dir("progress");
+    RecorderOptions options;
+    options.domain = 157;
+    options.out_dir = dir.path();
+    options.end_guard = kGuard;
+    Recorder recorder(options);
+    Publisher pub(157);
+    pub.wait_for_logger();
+
+    constexpr std::uint64_t kSteps = 60;
+    constexpr std::uint64_t kCommandsFirst = 20;  // commands of steps 0..19: CONTROL 20 is the last complete one
+    for (std::uint64_t k = 0; k < kSteps; ++k) {
+        ASSERT_TRUE(pub.truth.write(make_truth(1, static_cast<int>(k))));
+        ASSERT_TRUE(pub.imu.write(make_imu(1, static_cast<int>(k))));
+        pf::msg::LockstepClock control = make_end(1, k, 0, 0);
+        control.phase(pf::msg::PHASE_CONTROL);
+        ASSERT_TRUE(pub.clock.write(control));
+        if (k < kCommandsFirst) {
+            ASSERT_TRUE(pub.command.write(make_command(1, static_cast<int>(k))));
+        }
+    }
+    ASSERT_TRUE(eventually([&] { return recorder.count(dds::kCommand) == kCommandsFirst; }));
+    ASSERT_TRUE(eventually([&] { return recorder.count(dds::kSimTruth) == kSteps; }));
+    auto acks = pub.inbox.wait_for_logger_acks(1);
+    ASSERT_FALSE(acks.empty());
+    // Give a wrong ack time to show up before judging the highest one.
+    std::this_thread::sleep_for(300ms);
+    acks = pub.inbox.wait_for_logger_acks(1);
+    EXPECT_LE(acks.back().step(), kCommandsFirst) << "acked a step whose commands were not recorded";
+    EXPECT_GE(acks.back().step() + kProgressAckEvery, kCommandsFirst + 1);
+
+    for (std::uint64_t k = kCommandsFirst; k < kSteps; ++k) ASSERT_TRUE(pub.command.write(make_command(1, static_cast<int>(k))));
+    ASSERT_TRUE(eventually([&] {
+        const auto now = pub.inbox.wait_for_logger_acks(1);
+        return now.back().step() + kProgressAckEvery >= kSteps;
+    }));
+    acks = pub.inbox.wait_for_logger_acks(1);
+    for (std::size_t i = 1; i < acks.size(); ++i) EXPECT_GT(acks[i].step(), acks[i - 1].step());
+    EXPECT_LT(acks.back().step(), kSteps);
+}
+
 TEST(Recorder, GuardTimeoutAcksWithWhatArrivedAndIgnoresOtherVehicles) {
     TempDir dir("guard");
     RecorderOptions options;

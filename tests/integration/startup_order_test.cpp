@@ -51,3 +51,25 @@ TEST(StackStartup, PlantFirstControllerLast) {
   std::swap(order[3], order[4]);             // ... logger, controller
   fly_in_order(order, 125, "plant-first");
 }
+
+// A recorder that stops confirming its progress stalls the lockstep run at the recorder window
+// instead of letting the plant run on and the DDS histories overwrite what it has not recorded.
+TEST(StackRecorderWindow, PlantWaitsForTheRecorderAndNamesItWhenItFallsSilent) {
+  const auto dir = fresh_dir("recorder-window");
+  write_file(dir / "plant.yaml", "lockstep:\n  recorder_window_steps: 32\n  step_timeout_s: 2\n");
+  std::string yaml = "name: recorder-window\nprocesses:\n";
+  for (const auto& p : processes()) {
+    if (std::string(p.name) == "logger" || std::string(p.name) == "plant") continue;
+    yaml += "  - name: " + std::string(p.name) + "\n" + p.yaml;
+  }
+  // "silent-recorder" never acks: the plant may run 32 steps (+ the 16-step check period) ahead.
+  yaml += "  - name: plant\n    exec: pf-plant\n    required: true\n    config: " + (dir / "plant.yaml").string() +
+          "\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\", \"--duration\", \"6\", \"--end-ack-from\", \"silent-recorder\"]\n";
+  write_file(dir / "launch.yaml", yaml);
+  const auto r = launch((dir / "launch.yaml").string(), dir / "run", 132);
+  EXPECT_NE(r.exit_code, 0);
+  const std::string log = read_file(dir / "run" / "plant.log");
+  EXPECT_NE(log.find("no answer from silent-recorder for step 47"), std::string::npos) << log;
+  const auto published = nlohmann::json::parse(read_file(dir / "run" / "published-pf-plant.json"));
+  EXPECT_EQ(published["topics"]["pf/sim/truth"], 48) << "steps 0..47, then the wait at step 48";
+}
