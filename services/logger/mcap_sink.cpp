@@ -33,8 +33,15 @@ void McapRecording::drain() {
     std::deque<Pending> batch;
     std::unique_lock<std::mutex> lock(queue_mutex_);
     while (true) {
-        queue_changed_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+        // Woken for a full batch, a commit or close; otherwise it looks every kDrainPeriod. Being
+        // woken per sample costs a futex call and a context switch each, which at tens of
+        // thousands of samples per second is most of the recorder's CPU on a 2-core machine.
+        queue_changed_.wait_for(lock, kDrainPeriod, [&] {
+            return stopping_ || drain_requested_ || queue_.size() >= kWakeBatch;
+        });
         if (queue_.empty() && stopping_) return;
+        drain_requested_ = false;
+        if (queue_.empty()) continue;
         batch.swap(queue_);
         in_flight_ = batch.size();
         lock.unlock();
@@ -57,6 +64,8 @@ void McapRecording::drain() {
 
 void McapRecording::wait_drained() {
     std::unique_lock<std::mutex> lock(queue_mutex_);
+    drain_requested_ = true;
+    queue_changed_.notify_all();
     queue_changed_.wait(lock, [&] { return (queue_.empty() && in_flight_ == 0) || !drainer_.joinable(); });
 }
 
@@ -90,12 +99,14 @@ void McapRecording::write(std::uint16_t channel, std::uint64_t sequence, std::ui
                           std::uint64_t publish_time_ns, std::vector<std::uint8_t> cdr) {
     // MCAP sequences are 32 bits; wrapping is allowed by the spec and harmless for readers.
     const auto sequence32 = static_cast<std::uint32_t>(sequence & std::numeric_limits<std::uint32_t>::max());
+    bool wake = false;
     {
         std::lock_guard<std::mutex> lock(queue_mutex_);
         if (stopping_) throw std::logic_error(path_.string() + ": sample written after close()");
         queue_.push_back({channel, sequence32, log_time_ns, publish_time_ns, std::move(cdr)});
+        wake = queue_.size() == kWakeBatch;
     }
-    queue_changed_.notify_all();
+    if (wake) queue_changed_.notify_all();
 }
 
 void McapRecording::commit() {

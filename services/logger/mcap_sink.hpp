@@ -2,6 +2,7 @@
 // The MCAP output of pf-logger: one file shared by every topic (pf_mcap's Writer locks itself),
 // one schema per DDS type carrying the IDL text, one "cdr" channel per topic whose metadata holds
 // the topic's reader QoS, log time = receive time, publish time = DDS source timestamp.
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -61,7 +62,10 @@ private:
     std::mutex queue_mutex_;
     std::condition_variable queue_changed_;
     std::deque<Pending> queue_;
+    static constexpr std::size_t kWakeBatch = 1024;
+    static constexpr std::chrono::milliseconds kDrainPeriod{5};
     std::size_t in_flight_ = 0;  // taken from the queue, not yet in the writer
+    bool drain_requested_ = false;  // commit() waits for an empty queue
     bool stopping_ = false;
     std::string error_;  // first write failure
     std::thread drainer_;
