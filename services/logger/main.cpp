@@ -45,8 +45,9 @@ std::string help_footer() {
            "source timestamp; the open chunk is completed before the END ack\n"
            "  summary.json  {\"topics\": {topic: {\"count\", \"file\"}}, \"duration_wall_s\"}, "
            "rewritten every 3 s and on exit\n"
-           "Publishes: pf/health (node pf-logger), pf/lockstep/ack (node logger) after a lockstep "
-           "END of --vehicle.";
+           "Publishes: pf/health (node pf-logger); pf/lockstep/ack (node logger) after a lockstep "
+           "END of --vehicle, and every 16 steps with the last step whose samples are all recorded "
+           "(a plant with --end-ack-from logger stays within its recorder window of it).";
 }
 
 }  // namespace

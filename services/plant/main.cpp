@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Noise seed");
   app.add_option("--duration", duration, "Simulated duration [s]; realtime: 0 = until stopped");
   app.add_option("--wait-for", wait_for, "Lockstep: comma-separated nodes that must be READY before t = 0");
-  app.add_option("--end-ack-from", end_ack_from, "Lockstep: comma-separated nodes that must confirm the end (e.g. logger)");
+  app.add_option("--end-ack-from", end_ack_from, "Lockstep: comma-separated nodes that must confirm the end (e.g. logger); the run also "
+                 "stays within lockstep.recorder_window_steps of their progress acks");
   CLI11_PARSE(app, argc, argv);
 
   return pf::dds::guarded_main("pf-plant", [&] {
