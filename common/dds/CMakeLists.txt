@@ -22,3 +22,11 @@ add_library(pf_app STATIC
 target_link_libraries(pf_app
   PUBLIC pf_dds CLI11::CLI11 spdlog::spdlog
   PRIVATE pf_warnings)
+
+# Raw-CDR type support: publishes recorded bytes as they are (pf-bag play) and maps topic names to
+# their generated types.
+add_library(pf_dds_raw STATIC
+  topic_types.cpp
+  raw_cdr_type.cpp
+  raw_publisher.cpp)
+target_link_libraries(pf_dds_raw PUBLIC pf_dds PRIVATE pf_warnings)

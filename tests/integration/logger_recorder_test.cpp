@@ -262,6 +262,17 @@ nlohmann::json read_summary(const fs::path& dir) {
 }
 
 // The publishing side of a test: every topic the handshake counts, plus the ack reader.
+// Recorder options for a test on its own domain, with the END guard long enough that only a
+// real shortfall (never a slow machine) acks short.
+RecorderOptions test_options(std::uint32_t domain, const fs::path& out_dir) {
+    RecorderOptions options;
+    options.domain = domain;
+    options.vehicle = 1;
+    options.out_dir = out_dir;
+    options.end_guard = kGuard;
+    return options;
+}
+
 struct Publisher {
     explicit Publisher(std::uint32_t domain)
         : participant(domain, "pf-logger-test-publisher"),
@@ -309,12 +320,7 @@ void publish_all(dds::Writer<Message>& writer, const std::vector<Message>& sampl
 
 TEST(Recorder, EndHandshakeAcksOnlyAfterEverySampleIsOnDisk) {
     TempDir dir("handshake");
-    RecorderOptions options;
-    options.domain = 150;
-    options.vehicle = 1;
-    options.out_dir = dir.path();
-    options.end_guard = kGuard;  // a timeout would ack short and fail the count checks
-    Recorder recorder(options);
+    Recorder recorder(test_options(150, dir.path()));
     Publisher pub(150);
     pub.wait_for_logger();
 
@@ -399,11 +405,7 @@ TEST(Recorder, EndHandshakeAcksOnlyAfterEverySampleIsOnDisk) {
 
 TEST(Recorder, EndBeforeItsSamplesWaitsForThem) {
     TempDir dir("late_samples");
-    RecorderOptions options;
-    options.domain = 151;
-    options.out_dir = dir.path();
-    options.end_guard = kGuard;
-    Recorder recorder(options);
+    Recorder recorder(test_options(151, dir.path()));
     Publisher pub(151);
     pub.wait_for_logger();
 
@@ -439,11 +441,7 @@ TEST(Recorder, EndBeforeItsSamplesWaitsForThem) {
 // (at least every kProgressAckEvery steps) as recording advances.
 TEST(Recorder, ProgressAcksNeverRunAheadOfWhatIsRecorded) {
     TempDir dir("progress");
-    RecorderOptions options;
-    options.domain = 157;
-    options.out_dir = dir.path();
-    options.end_guard = kGuard;
-    Recorder recorder(options);
+    Recorder recorder(test_options(157, dir.path()));
     Publisher pub(157);
     pub.wait_for_logger();
 
@@ -481,10 +479,7 @@ TEST(Recorder, ProgressAcksNeverRunAheadOfWhatIsRecorded) {
 
 TEST(Recorder, GuardTimeoutAcksWithWhatArrivedAndIgnoresOtherVehicles) {
     TempDir dir("guard");
-    RecorderOptions options;
-    options.domain = 152;
-    options.vehicle = 1;
-    options.out_dir = dir.path();
+    RecorderOptions options = test_options(152, dir.path());
     options.end_guard = 200ms;
     Recorder recorder(options);
     Publisher pub(152);
@@ -506,12 +501,9 @@ TEST(Recorder, GuardTimeoutAcksWithWhatArrivedAndIgnoresOtherVehicles) {
 
 TEST(Recorder, TopicFilterLimitsFilesAndReadinessWaitsForWriters) {
     TempDir dir("filter");
-    RecorderOptions options;
-    options.domain = 153;
-    options.out_dir = dir.path();
+    RecorderOptions options = test_options(153, dir.path());
     options.topic_regex = "^pf/(sim|vehicle)/";
     options.ready_topics = {dds::kSimTruth};
-    options.end_guard = kGuard;
     Recorder recorder(options);
     EXPECT_EQ(recorder.recorded_topics(),
               (std::vector<std::string>{"pf/vehicle/imu", "pf/vehicle/command", "pf/sim/truth"}));

@@ -1,11 +1,3 @@
-# Raw-CDR type support (sources live in common/dds, headers "dds/raw_*.hpp", "dds/topic_types.hpp"),
-# built here so common/dds/CMakeLists.txt stays untouched.
-add_library(pf_dds_raw STATIC
-  ${PROJECT_SOURCE_DIR}/common/dds/topic_types.cpp
-  ${PROJECT_SOURCE_DIR}/common/dds/raw_cdr_type.cpp
-  ${PROJECT_SOURCE_DIR}/common/dds/raw_publisher.cpp)
-target_link_libraries(pf_dds_raw PUBLIC pf_dds PRIVATE pf_warnings)
-
 # `play` subcommand of pf-bag; headers are used as "bag_play/<name>.hpp".
 add_library(pf_bag_play STATIC
   recorded_channels.cpp
