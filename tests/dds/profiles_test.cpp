@@ -30,7 +30,7 @@ const std::map<std::string, ExpectedQos> kExpected{
     {kCommand, {true, true, 4096}},         {kControllerStatus, {true, true, 4096}},
     {kSimTruth, {true, true, 4096}},        {kSetpoint, {true, true, 16}},
     {kJoystickRaw, {false, false, 1}},    {kHealth, {true, true, 1}},
-    {kLockstepClock, {true, true, 16}},   {kLockstepAck, {true, true, 16}},
+    {kLockstepClock, {true, true, 1024}}, {kLockstepAck, {true, true, 1024}},
 };
 
 void check_participant_profile(const char* profile, bool expect_shm) {
