@@ -30,8 +30,9 @@
       <type>SHM</type>
       <segment_size>8388608</segment_size>
       <!-- messages a reader's port holds before new ones are dropped (and repaired later): the
-           recorder window lets ~7 messages x 128 steps queue up -->
-      <port_queue_capacity>2048</port_queue_capacity>
+           recorder window lets ~7 messages x 128 steps queue up, and a flood of tens of
+           thousands of samples per second must ride out a scheduling hiccup of the recorder -->
+      <port_queue_capacity>8192</port_queue_capacity>
     </transport_descriptor>
   </transport_descriptors>
 
