@@ -29,7 +29,7 @@ TEST_F(DdsTest, OwnAnnouncedLocatorsAreLoopbackOrShm) {
                             [](const std::string& l) { return l.rfind("SHM:", 0) == 0; }))
         << "user data is meant to go over SHM";
     for (const auto& locator : locators) {
-        // A multicast locator (239.255.0.1 or any other) fails this too.
+        // A multicast locator (any 224.0.0.0/4 group, SPDP's default included) fails this too.
         EXPECT_TRUE(is_loopback_or_shm(locator)) << locator;
     }
 }

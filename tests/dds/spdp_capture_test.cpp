@@ -79,7 +79,7 @@ TEST(SpdpParser, FindsEveryLocatorList) {
     ASSERT_EQ(found->default_unicast.size(), 1u);
     EXPECT_EQ(locator_to_string(found->default_unicast[0]), "SHM:7411");
     ASSERT_EQ(found->default_multicast.size(), 1u);
-    EXPECT_EQ(locator_to_string(found->default_multicast[0]), "UDPv4:239.255.0.1:7401");
+    EXPECT_EQ(locator_to_string(found->default_multicast[0]), "UDPv4:239.255.0.1:7401");  // expected: reported, not dropped
     EXPECT_TRUE(found->metatraffic_multicast.empty());
 }
 
