@@ -1,6 +1,7 @@
 #include "logger/recorder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -316,32 +317,27 @@ void Recorder::run_worker() {
     }
 }
 
+std::array<Recorder::Needed, 5> Recorder::needed_for(const EndRequest& request) const {
+    return {{{truth_channel_, request.step + 1},
+             {imu_channel_, request.step + 1},
+             {command_channel_, request.step},
+             {mocap_channel_, request.mocap_count},
+             {setpoint_channel_, request.setpoint_count}}};
+}
+
 bool Recorder::recorded_through(const EndRequest& request) const {
-    const std::pair<const Channel*, std::uint64_t> needed[] = {
-        {truth_channel_, request.step + 1}, {imu_channel_, request.step + 1},
-        {command_channel_, request.step},   {mocap_channel_, request.mocap_count},
-        {setpoint_channel_, request.setpoint_count},
-    };
-    for (const auto& [c, want] : needed) {
+    for (const auto& [c, want] : needed_for(request)) {
         if (c != nullptr && c->recorded && c->vehicle_count.load() < want) return false;
     }
     return true;
 }
 
 std::vector<std::string> Recorder::end_shortfalls(const EndRequest& request) const {
-    const std::pair<const char*, std::uint64_t> needed[] = {
-        {dds::kSimTruth, request.step + 1}, {dds::kImu, request.step + 1},
-        {dds::kCommand, request.step},      {dds::kMocapPose, request.mocap_count},
-        {dds::kSetpoint, request.setpoint_count},
-    };
     std::vector<std::string> missing;
-    for (const auto& [topic, want] : needed) {
-        const Channel* c = channel(topic);
+    for (const auto& [c, want] : needed_for(request)) {
         if (c == nullptr || !c->recorded) continue;
         const std::uint64_t have = c->vehicle_count.load();
-        if (have < want) {
-            missing.push_back(std::string(topic) + " " + std::to_string(have) + "/" + std::to_string(want));
-        }
+        if (have < want) missing.push_back(c->topic + " " + std::to_string(have) + "/" + std::to_string(want));
     }
     return missing;
 }

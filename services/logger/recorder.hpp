@@ -2,6 +2,7 @@
 // The recording core of pf-logger, usable without main(): subscribes to the passiflight topics,
 // feeds every sample to the topic's sinks (CSV files by default), keeps summary.json current and
 // answers the lockstep END handshake with a LockstepAck from node "logger".
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -96,6 +97,14 @@ private:
     void on_clock(const pf::msg::LockstepClock& clock);
     void run_worker();
     void answer_end(const EndRequest& request);
+    // A step is recorded once each of these channels (when read) holds `want` samples of
+    // options.vehicle: what the plant and the controller had published by that step's CONTROL
+    // phase (or by the END).
+    struct Needed {
+        const Channel* channel;
+        std::uint64_t want;
+    };
+    std::array<Needed, 5> needed_for(const EndRequest& request) const;
     std::vector<std::string> end_shortfalls(const EndRequest& request) const;
     bool recorded_through(const EndRequest& request) const;
     void queue_progress(const pf::msg::LockstepClock& clock);
