@@ -5,10 +5,11 @@ add_library(pf_dds STATIC
   spdp_capture.cpp
   participant.cpp
   profiles.cpp
-  stop_signal.cpp)
+  stop_signal.cpp
+  thread_id_cache.cpp)
 target_include_directories(pf_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pf_dds
-  PUBLIC pf_idl fastrtps fastcdr
+  PUBLIC pf_idl fastrtps fastcdr ${CMAKE_DL_LIBS}
   PRIVATE spdlog::spdlog pf_warnings)
 # Profiles are read from the source tree (no install step); PF_DDS_PROFILES overrides at run time.
 target_compile_definitions(pf_dds PRIVATE

@@ -16,6 +16,7 @@
 
 #include "dds/locators.hpp"
 #include "dds/spdp_capture.hpp"
+#include "dds/thread_id_cache.hpp"
 
 namespace pf::dds {
 
@@ -81,6 +82,10 @@ Participant::Participant(std::uint32_t domain, std::string node_name, std::strin
                        std::to_string(kMaxDomain));
     }
     ensure_profiles_loaded();
+    if (!thread_id_cache_in_effect()) {
+        spdlog::debug("syscall(SYS_gettid) is not served by pf_dds's cache: Fast DDS's per-sample "
+                      "assertions will cost a syscall each");
+    }
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     fdds::DomainParticipantQos qos;
     if (factory->get_participant_qos_from_profile(profile_, qos) != ReturnCode_t::RETCODE_OK) {
