@@ -253,7 +253,7 @@ void Recorder::advance_progress() {
             unrecorded_steps_.pop_front();
         }
         progress_pending_.store(!unrecorded_steps_.empty());
-        if (through && (!last_progress_ack_ || *through >= *last_progress_ack_ + kProgressAckEvery)) {
+        if (through && (!last_progress_ack_ || *through >= *last_progress_ack_ + pf::msg::RECORDER_PROGRESS_EVERY)) {
             last_progress_ack_ = through;
             ack_step = through;
         }
@@ -388,28 +388,19 @@ void Recorder::send_ack(std::uint64_t step, const char* why) {
     if (!ack_writer_.write(ack)) spdlog::warn("lockstep {} step {}: DDS refused the ack", why, step);
 }
 
-void Recorder::flush_all() {
-    std::string first_error;
-    for (auto& c : channels_) {
-        std::lock_guard<std::mutex> lock(c->mutex);
-        for (auto& sink : c->sinks) {
-            try {
-                sink->flush();
-            } catch (const std::exception& e) {
-                if (first_error.empty()) first_error = e.what();
-            }
-        }
-    }
-    if (!first_error.empty()) throw std::runtime_error(first_error);
-}
+void Recorder::flush_all() { for_each_sink(&TopicSink::flush); }
 
-void Recorder::commit_all() {
+void Recorder::commit_all() { for_each_sink(&TopicSink::commit); }
+
+// Every sink gets its turn even when an earlier one fails: one full disk must not keep the
+// other files from reaching it too. The first failure is what gets reported.
+void Recorder::for_each_sink(void (TopicSink::*step)()) {
     std::string first_error;
     for (auto& c : channels_) {
         std::lock_guard<std::mutex> lock(c->mutex);
         for (auto& sink : c->sinks) {
             try {
-                sink->commit();
+                ((*sink).*step)();
             } catch (const std::exception& e) {
                 if (first_error.empty()) first_error = e.what();
             }

@@ -26,9 +26,8 @@ inline constexpr const char* kLoggerNodeName = "pf-logger";  // participant and 
 inline constexpr const char* kLoggerAckNode = "logger";      // LockstepAck.node
 inline constexpr const char* kSummaryFileName = "summary.json";
 // In lockstep the logger also acks "recorded everything through step s" (LockstepAck.step = s)
-// every this many steps, so a plant with a recorder window never runs further ahead than the
-// DDS histories can hold (see the plant's lockstep.recorder_window_steps).
-inline constexpr std::uint64_t kProgressAckEvery = 16;
+// every pf::msg::RECORDER_PROGRESS_EVERY steps, so a plant with a recorder window never runs
+// further ahead than the DDS histories can hold (see the plant's lockstep.recorder_window_steps).
 
 struct RecorderOptions {
     std::uint32_t domain = 0;
@@ -112,6 +111,7 @@ private:
     void send_ack(std::uint64_t step, const char* why);
     void flush_all();
     void commit_all();
+    void for_each_sink(void (TopicSink::*step)());
     void write_summary() const;
     Channel* channel(const std::string& topic) const;
 

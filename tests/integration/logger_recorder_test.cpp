@@ -438,7 +438,7 @@ TEST(Recorder, EndBeforeItsSamplesWaitsForThem) {
 
 // The plant's recorder window relies on this: an ack for step s means every sample the plant
 // and the controller published up to that step's CONTROL phase is recorded, and acks keep coming
-// (at least every kProgressAckEvery steps) as recording advances.
+// (at least every RECORDER_PROGRESS_EVERY steps) as recording advances.
 TEST(Recorder, ProgressAcksNeverRunAheadOfWhatIsRecorded) {
     TempDir dir("progress");
     Recorder recorder(test_options(157, dir.path()));
@@ -465,12 +465,12 @@ TEST(Recorder, ProgressAcksNeverRunAheadOfWhatIsRecorded) {
     std::this_thread::sleep_for(300ms);
     acks = pub.inbox.wait_for_logger_acks(1);
     EXPECT_LE(acks.back().step(), kCommandsFirst) << "acked a step whose commands were not recorded";
-    EXPECT_GE(acks.back().step() + kProgressAckEvery, kCommandsFirst + 1);
+    EXPECT_GE(acks.back().step() + pf::msg::RECORDER_PROGRESS_EVERY, kCommandsFirst + 1);
 
     for (std::uint64_t k = kCommandsFirst; k < kSteps; ++k) ASSERT_TRUE(pub.command.write(make_command(1, static_cast<int>(k))));
     ASSERT_TRUE(eventually([&] {
         const auto now = pub.inbox.wait_for_logger_acks(1);
-        return now.back().step() + kProgressAckEvery >= kSteps;
+        return now.back().step() + pf::msg::RECORDER_PROGRESS_EVERY >= kSteps;
     }));
     acks = pub.inbox.wait_for_logger_acks(1);
     for (std::size_t i = 1; i < acks.size(); ++i) EXPECT_GT(acks[i].step(), acks[i - 1].step());

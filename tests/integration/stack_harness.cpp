@@ -11,16 +11,6 @@
 
 namespace pf::test {
 
-std::string bin(const std::string& name) { return std::string(PF_BIN_DIR) + "/" + name; }
-std::string source(const std::string& path) { return std::string(PF_SOURCE_DIR) + "/" + path; }
-
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("pf-it-" + std::to_string(::getpid()) + "-" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -39,15 +29,6 @@ CommandResult run(const std::string& command, const std::string& stderr_file) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
 }
-
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_file(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 nlohmann::json last_json_line(const std::string& out) {
   const auto end = out.find_last_not_of('\n');

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "test_files.hpp"
+
 namespace pf::test {
 
 struct CommandResult {
@@ -12,14 +14,9 @@ struct CommandResult {
   std::string out;  // stdout
 };
 
-std::string bin(const std::string& name);      // build/bin/NAME
-std::string source(const std::string& path);   // repository path
-std::filesystem::path fresh_dir(const std::string& name);  // empty temp dir for this test
 // Runs through /bin/sh; stderr goes to `stderr_file` if given (kept for failure messages).
 CommandResult run(const std::string& command, const std::string& stderr_file = "");
 std::string quote(const std::string& s);
-std::string read_file(const std::filesystem::path& p);
-void write_file(const std::filesystem::path& p, const std::string& text);
 // The JSON object on the last line of `out`.
 nlohmann::json last_json_line(const std::string& out);
 

@@ -5,7 +5,7 @@ add_executable(pf_recording_tests
   csv_table.cpp
   ${PROJECT_SOURCE_DIR}/tests/integration/stack_harness.cpp)
 target_include_directories(pf_recording_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
-target_link_libraries(pf_recording_tests PRIVATE pf_mcap GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
+target_link_libraries(pf_recording_tests PRIVATE pf_mcap pf_test_files GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
 target_compile_definitions(pf_recording_tests PRIVATE
   PF_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   PF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -11,23 +11,6 @@
 
 namespace pf::replay_test {
 
-std::string bin(const std::string& name) { return std::string(PF_BIN_DIR) + "/" + name; }
-std::string source(const std::string& path) { return std::string(PF_SOURCE_DIR) + "/" + path; }
-
-std::filesystem::path fresh_dir(const std::string& name) {
-    auto dir = std::filesystem::temp_directory_path() / ("pf_replay_" + name + "_" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
-}
-
-std::string read_file(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::filesystem::path& out_file,
                            const std::filesystem::path& err_file) {
     std::vector<char*> args;

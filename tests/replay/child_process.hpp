@@ -6,12 +6,14 @@
 #include <sys/types.h>
 #include <vector>
 
+#include "test_files.hpp"
+
 namespace pf::replay_test {
 
-std::string bin(const std::string& name);   // build/bin/NAME
-std::string source(const std::string& path);  // repository path
-std::filesystem::path fresh_dir(const std::string& name);
-std::string read_file(const std::filesystem::path& path);
+using pf::test::bin;
+using pf::test::fresh_dir;
+using pf::test::read_file;
+using pf::test::source;
 
 class ChildProcess {
 public:

@@ -1,0 +1,7 @@
+# pf_test_files: paths and scratch files for the tests that start the project's programs.
+add_library(pf_test_files STATIC test_files.cpp)
+target_include_directories(pf_test_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(pf_test_files PRIVATE
+  PF_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  PF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(pf_test_files PRIVATE pf_warnings)

@@ -1,0 +1,17 @@
+#pragma once
+// Where the multi-process tests find the project's programs and sources, and the scratch files
+// they work in. Shared by every test directory that starts real processes.
+#include <filesystem>
+#include <string>
+
+namespace pf::test {
+
+std::string bin(const std::string& name);     // build/bin/NAME
+std::string source(const std::string& path);  // a repository path
+// An empty directory for one test, named after it and this test process (so parallel ctest
+// runs never share one).
+std::filesystem::path fresh_dir(const std::string& name);
+std::string read_file(const std::filesystem::path& path);
+void write_file(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace pf::test
