@@ -12,7 +12,6 @@ target_compile_definitions(pf_recording_tests PRIVATE
   PF_RECORDING_NODE_DEPS="${CMAKE_BINARY_DIR}/recording_node_deps")
 # The programs the tests run.
 add_dependencies(pf_recording_tests pf-launch pf-logger pf-plant pf-mocap pf-setpoint pf-controller pf-bag)
-# RUN_SERIAL: in lockstep the plant does not wait for the logger, and the writers keep only a
-# bounded history (KEEP_LAST, profiles.xml), so a logger starved of CPU by parallel tests can
-# really lose samples; the "nothing lost" check is meant for a machine that is not oversubscribed.
-gtest_discover_tests(pf_recording_tests PROPERTIES LABELS integration TIMEOUT 900 RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
+# Parallel with the other tests is fine: these flights run with the plant's recorder window
+# (--end-ack-from logger), so a logger starved of CPU slows the run instead of losing samples.
+gtest_discover_tests(pf_recording_tests PROPERTIES LABELS integration TIMEOUT 900 DISCOVERY_TIMEOUT 60)
