@@ -40,23 +40,9 @@ std::vector<size_t> probe_positions(size_t size, size_t step, size_t edge, const
   return {at.begin(), at.end()};
 }
 
-class Corruption : public ::testing::TestWithParam<Compression> {
+class Corruption : public GoodFileTest {
  protected:
-  void SetUp() override {
-    WriterOptions options;
-    options.compression = GetParam();
-    options.chunk_size = 4096;
-    file_ = write_file(dir_ / "good.mcap", options, 60, 2000, 3);
-    bytes_ = load(file_.path);
-    Reader r;
-    r.open(file_.path);
-    summary_ = r.summary();
-    ASSERT_GT(summary_.chunk_indexes.size(), 5u);
-  }
-  TempDir dir_;
-  WrittenFile file_;
-  std::vector<std::byte> bytes_;
-  Summary summary_;
+  void SetUp() override { write_good_file(4096, 60, 2000, 5u); }
 };
 
 TEST_P(Corruption, EveryTruncationIsReportedWithAnOffset) {

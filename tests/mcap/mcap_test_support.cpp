@@ -94,4 +94,16 @@ std::vector<Msg> read_all(const std::filesystem::path& path, Summary* summary_ou
   return out;
 }
 
+void GoodFileTest::write_good_file(size_t chunk_size, size_t count, size_t max_size, size_t min_chunks) {
+  WriterOptions options;
+  options.compression = GetParam();
+  options.chunk_size = chunk_size;
+  file_ = write_file(dir_ / "good.mcap", options, count, max_size, 3);
+  bytes_ = load(file_.path);
+  Reader r;
+  r.open(file_.path);
+  summary_ = r.summary();
+  ASSERT_GT(summary_.chunk_indexes.size(), min_chunks);
+}
+
 }  // namespace pf::mcap::test

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "mcap/reader.hpp"
 #include "mcap/writer.hpp"
 
@@ -59,5 +61,19 @@ void save(const std::filesystem::path& path, const std::vector<std::byte>& bytes
 // Opens with Reader and collects every message (throws whatever Reader throws).
 std::vector<Msg> read_all(const std::filesystem::path& path, Summary* summary_out = nullptr);
 Msg to_msg(const MessageView& view);
+
+// A good file in the parameter's compression, its bytes and its summary: what the corruption
+// and salvage tests damage.
+class GoodFileTest : public ::testing::TestWithParam<Compression> {
+ protected:
+  // Writes `count` messages of up to `max_size` bytes in chunks of `chunk_size`; fails the test
+  // unless that made more than `min_chunks` chunks (the damage must reach several).
+  void write_good_file(size_t chunk_size, size_t count, size_t max_size, size_t min_chunks);
+
+  TempDir dir_;
+  WrittenFile file_;
+  std::vector<std::byte> bytes_;
+  Summary summary_;
+};
 
 }  // namespace pf::mcap::test

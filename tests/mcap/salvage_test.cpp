@@ -24,23 +24,9 @@ size_t messages_in_complete_chunks(const Summary& summary, const WrittenFile& f,
   return count;
 }
 
-class Salvage : public ::testing::TestWithParam<Compression> {
+class Salvage : public GoodFileTest {
  protected:
-  void SetUp() override {
-    WriterOptions options;
-    options.compression = GetParam();
-    options.chunk_size = 8192;
-    file_ = write_file(dir_ / "good.mcap", options, 150, 3000, 3);
-    bytes_ = load(file_.path);
-    Reader r;
-    r.open(file_.path);
-    summary_ = r.summary();
-    ASSERT_GT(summary_.chunk_indexes.size(), 8u);
-  }
-  TempDir dir_;
-  WrittenFile file_;
-  std::vector<std::byte> bytes_;
-  Summary summary_;
+  void SetUp() override { write_good_file(8192, 150, 3000, 8u); }
 };
 
 TEST_P(Salvage, IntactFileIsFullySalvaged) {
