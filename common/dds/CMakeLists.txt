@@ -5,6 +5,7 @@ add_library(pf_dds STATIC
   spdp_capture.cpp
   participant.cpp
   profiles.cpp
+  shm_startup_warning.cpp
   stop_signal.cpp
   thread_id_cache.cpp)
 target_include_directories(pf_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

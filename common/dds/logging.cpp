@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/app.hpp"
+#include "dds/shm_startup_warning.hpp"
 
 namespace pf::dds {
 namespace {
@@ -30,8 +31,10 @@ public:
     void Consume(const Log::Entry& entry) override {
         std::string message = entry.message;
         std::replace(message.begin(), message.end(), '\n', ' ');  // one event, one line
-        logger_->log(to_spdlog(entry.kind), "fastdds [{}] {}",
-                     entry.context.category ? entry.context.category : "", message);
+        const char* category = entry.context.category ? entry.context.category : "";
+        const bool benign = entry.kind == Log::Kind::Warning && is_expected_shm_startup_warning(category, message);
+        logger_->log(benign ? spdlog::level::debug : to_spdlog(entry.kind), "fastdds [{}] {}{}", category, message,
+                     benign ? " (the segment's start-up buffer being reclaimed, expected once per participant)" : "");
     }
 
 private:

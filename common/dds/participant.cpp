@@ -10,11 +10,13 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 
 #include "dds/locators.hpp"
+#include "dds/shm_startup_warning.hpp"
 #include "dds/spdp_capture.hpp"
 #include "dds/thread_id_cache.hpp"
 
@@ -96,6 +98,11 @@ Participant::Participant(std::uint32_t domain, std::string node_name, std::strin
     if (participant_ == nullptr) {
         throw DdsError("cannot create DDS participant '" + node_name_ + "' on domain " +
                        std::to_string(domain_) + " with profile '" + profile_ + "'");
+    }
+    for (const auto& transport : qos.transport().user_transports) {
+        if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(transport)) {
+            expect_shm_startup_warning();
+        }
     }
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

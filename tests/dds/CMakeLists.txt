@@ -9,6 +9,7 @@ add_executable(pf_dds_tests
   pubsub_test.cpp
   spdp_capture_test.cpp
   stop_signal_test.cpp
+  shm_startup_warning_test.cpp
   thread_id_cache_test.cpp)
 target_link_libraries(pf_dds_tests PRIVATE pf_app pf_dds GTest::gtest pf_warnings)
 # Each test picks its own DDS domain (100..119), so ctest may run them in parallel.
