@@ -142,6 +142,10 @@ void Participant::close() {
                          std::chrono::duration_cast<std::chrono::milliseconds>(kCloseLinger).count());
         }
     }
+    // Writers before readers: a reader deleted while a writer of this same process still
+    // matches it (a recorder records its own health and acks) makes Fast DDS warn "Automatically
+    // unmatching on ~WriterProxy" at every shutdown.
+    publisher_->delete_contained_entities();
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     participant_ = nullptr;
