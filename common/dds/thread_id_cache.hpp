@@ -4,8 +4,8 @@ namespace pf::dds {
 
 // Debian's libfastrtps 2.9.1 is built with assertions on: every received DATA submessage checks
 // the owner of the writer proxy's mutex 4-5 times, each with syscall(SYS_gettid). On a machine
-// where a syscall is expensive (the project's paravirtualised VMs) that was half of pf-logger's
-// CPU at 66 000 msg/s. thread_id_cache.cpp therefore defines syscall() in every executable that
+// where a syscall is expensive (the project's paravirtualised VMs) syscall entry and exit were
+// over half of pf-logger's CPU at 66 000 msg/s (perf), and gettid most of the calls (strace). thread_id_cache.cpp therefore defines syscall() in every executable that
 // links pf_dds: SYS_gettid is answered from a per-thread cache, everything else goes to libc.
 //
 // Linking this symbol is what pulls that object out of the static pf_dds archive; the

@@ -153,9 +153,9 @@ int PlantNode::run_lockstep() {
   const uint64_t window = config_.end_ack_from.empty() ? 0 : config_.recorder_window_steps;
   for (uint64_t k = 0; k < steps; ++k) {
     // Checked as often as the recorder acks its progress, so the window holds at worst that
-    // many steps more than configured, far inside the histories. No clock
-    // re-send while waiting here: nobody lost a clock, and a re-sent CONTROL phase would make
-    // the controller publish its last command twice.
+    // many steps more than configured, far inside the histories. No clock re-send while waiting
+    // here: nobody lost a clock, and a re-sent CONTROL phase would make the controller publish
+    // its last command twice.
     if (window > 0 && k > window && k % pf::msg::RECORDER_PROGRESS_EVERY == 0 &&
         !wait_for_acks(k - window, config_.end_ack_from, false)) {
       return 0;
