@@ -36,10 +36,13 @@ struct CachedId {
     long tid;
 };
 constinit thread_local CachedId cached_id{0, 0};
+// Counted only while a test asks: a shared counter bumped 4-5 times per received sample would
+// bounce its cache line between the receive threads for nothing.
+std::atomic<bool> counting{false};
 std::atomic<unsigned long long> answers{0};
 
 long cached_thread_id() {
-    answers.fetch_add(1, std::memory_order_relaxed);
+    if (counting.load(std::memory_order_relaxed)) answers.fetch_add(1, std::memory_order_relaxed);
     const unsigned generation = fork_generation.load(std::memory_order_relaxed);
     if (cached_id.generation != generation) {
         cached_id.tid = real_syscall()(SYS_gettid);
@@ -74,6 +77,8 @@ bool thread_id_cache_in_effect() {
     return fork_handler_registered &&
            dlsym(RTLD_DEFAULT, "syscall") == reinterpret_cast<void*>(&::syscall);
 }
+
+void count_thread_id_cache_answers() { counting.store(true, std::memory_order_relaxed); }
 
 unsigned long long thread_id_cache_answers() { return answers.load(std::memory_order_relaxed); }
 

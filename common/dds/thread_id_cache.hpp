@@ -13,8 +13,9 @@ namespace pf::dds {
 // libfastrtps binds to) is this cache; false if something loaded earlier (an LD_PRELOAD) won.
 bool thread_id_cache_in_effect();
 
-// How many gettid requests the cache has answered in this process, for tests that check Fast
-// DDS's calls really land here.
+// For tests that check Fast DDS's calls really land here: from count_thread_id_cache_answers()
+// on, thread_id_cache_answers() tells how many gettid requests the cache has answered.
+void count_thread_id_cache_answers();
 unsigned long long thread_id_cache_answers();
 
 }  // namespace pf::dds

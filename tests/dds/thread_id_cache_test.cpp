@@ -90,6 +90,7 @@ TEST_F(DdsTest, FastDdsReceivePathAsksTheCache) {
     ASSERT_TRUE(reader.wait_for_matched(1, kGuard));
 
     constexpr std::size_t kSamples = 100;
+    count_thread_id_cache_answers();
     const auto before = thread_id_cache_answers();
     pf::msg::ImuState imu;
     for (std::size_t i = 0; i < kSamples; ++i) {

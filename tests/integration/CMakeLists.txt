@@ -4,8 +4,6 @@
 add_executable(pf_stack_tests stack_harness.cpp lockstep_test.cpp startup_order_test.cpp realtime_test.cpp
                               bad_input_test.cpp locator_test.cpp)
 target_link_libraries(pf_stack_tests PRIVATE pf_flight_log pf_test_files pf_app GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
-target_compile_definitions(pf_stack_tests PRIVATE PF_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-                                                  PF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(pf_stack_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-launch pf-reproduce pf-flight-report)
 gtest_discover_tests(pf_stack_tests PROPERTIES LABELS integration TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 include(${CMAKE_CURRENT_SOURCE_DIR}/logger_tests.cmake)

@@ -54,7 +54,7 @@ TEST(StackNetwork, EveryServiceAnnouncesOnlyLoopbackOrSharedMemory) {
   ASSERT_GE(fd, 0) << "no free SPDP port on domain " << kDomain;
 
   const std::string launcher = bin("pf-launch");
-  std::vector<std::string> args = {launcher, source("services/launch/realtime_hover.yaml"), "--root", PF_SOURCE_DIR,
+  std::vector<std::string> args = {launcher, source("services/launch/realtime_hover.yaml"), "--root", source_root(),
                                    "--run-dir", (dir / "run").string(), "--domain", std::to_string(kDomain),
                                    "--var", "duration=120"};
   std::vector<char*> argv;

@@ -39,7 +39,7 @@ nlohmann::json last_json_line(const std::string& out) {
 
 CommandResult launch(const std::string& launch_file, const std::filesystem::path& run_dir, int domain,
                      const std::vector<std::string>& vars) {
-  std::string cmd = quote(bin("pf-launch")) + " " + quote(launch_file) + " --root " + quote(PF_SOURCE_DIR) + " --run-dir " +
+  std::string cmd = quote(bin("pf-launch")) + " " + quote(launch_file) + " --root " + quote(source_root()) + " --run-dir " +
                     quote(run_dir.string()) + " --domain " + std::to_string(domain);
   for (const auto& v : vars) cmd += " --var " + quote(v);
   return run(cmd, (run_dir.parent_path() / (run_dir.filename().string() + ".launch.err")).string());

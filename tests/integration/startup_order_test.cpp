@@ -13,7 +13,6 @@ struct Proc {
 };
 
 std::vector<Proc> processes() {
-  const std::string src = PF_SOURCE_DIR;
   return {
       {"logger", "    exec: pf-logger\n    args: [\"--ready-topics\", \"pf/sim/truth,pf/vehicle/command,pf/mocap/pose,pf/setpoint\"]\n"},
       {"controller", "    exec: pf-controller\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\"]\n"},

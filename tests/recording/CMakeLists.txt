@@ -7,8 +7,6 @@ add_executable(pf_recording_tests
 target_include_directories(pf_recording_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 target_link_libraries(pf_recording_tests PRIVATE pf_mcap pf_test_files GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
 target_compile_definitions(pf_recording_tests PRIVATE
-  PF_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-  PF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PF_RECORDING_NODE_DEPS="${CMAKE_BINARY_DIR}/recording_node_deps")
 # The programs the tests run.
 add_dependencies(pf_recording_tests pf-launch pf-logger pf-plant pf-mocap pf-setpoint pf-controller pf-bag)

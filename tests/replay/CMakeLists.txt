@@ -10,7 +10,5 @@ add_executable(pf_replay_tests
   ${PF_REPLAY_TEST_DIR}/topic_tool_test.cpp)
 target_include_directories(pf_replay_tests PRIVATE ${PF_REPLAY_TEST_DIR})
 target_link_libraries(pf_replay_tests PRIVATE pf_app pf_test_files pf_mcap pf_logger_core GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
-target_compile_definitions(pf_replay_tests PRIVATE PF_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-                                                   PF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(pf_replay_tests pf-bag-play pf-topic pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-launch)
 gtest_discover_tests(pf_replay_tests PROPERTIES LABELS integration TIMEOUT 900 DISCOVERY_TIMEOUT 60)

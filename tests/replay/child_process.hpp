@@ -14,6 +14,7 @@ using pf::test::bin;
 using pf::test::fresh_dir;
 using pf::test::read_file;
 using pf::test::source;
+using pf::test::source_root;
 
 class ChildProcess {
 public:

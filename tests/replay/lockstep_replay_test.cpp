@@ -54,7 +54,7 @@ TEST(LockstepReplay, FreshControllerReproducesRecordedCommands) {
     for (int attempt = 1; attempt <= 3; ++attempt) {
         run_dir = dir / ("flight" + std::to_string(attempt));
         const auto flight = run({bin("pf-launch"), source("services/launch/square_lab.yaml"), "--var", "duration=3",
-                                 "--domain", "147", "--root", PF_SOURCE_DIR, "--run-dir", run_dir.string()},
+                                 "--domain", "147", "--root", source_root(), "--run-dir", run_dir.string()},
                                 dir, std::chrono::seconds(300));
         ASSERT_EQ(flight.exit_code, 0) << "pf-launch failed:\n" << flight.err;
         gaps = recording_gaps(run_dir);

@@ -8,7 +8,8 @@
 namespace pf::test {
 
 std::string bin(const std::string& name) { return std::string(PF_BIN_DIR) + "/" + name; }
-std::string source(const std::string& path) { return std::string(PF_SOURCE_DIR) + "/" + path; }
+std::string source_root() { return PF_SOURCE_DIR; }
+std::string source(const std::string& path) { return source_root() + "/" + path; }
 
 std::filesystem::path fresh_dir(const std::string& name) {
     const auto dir = std::filesystem::temp_directory_path() / ("pf-test-" + std::to_string(::getpid()) + "-" + name);

@@ -7,6 +7,7 @@
 namespace pf::test {
 
 std::string bin(const std::string& name);     // build/bin/NAME
+std::string source_root();                    // the repository (pf-launch --root)
 std::string source(const std::string& path);  // a repository path
 // An empty directory for one test, named after it and this test process (so parallel ctest
 // runs never share one).
