@@ -11,11 +11,12 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const mission::
   FlightMetrics metrics;
   ClosedLoopResult result;
 
+  Plant plant({config.vehicle, config.actuator_limits, config.ground, timing.plant_substeps}, config.initial);
+
   StepRecord rec;
-  rec.truth = config.initial;
+  rec.truth = plant.state();
   const uint64_t steps = timing.steps_for(config.duration_s);
   const double dt_att = timing.attitude_period_s();
-  const double dt_plant = timing.plant_dt_s();
   for (uint64_t k = 0; k < steps; ++k) {
     rec.step = k;
     rec.t = timing.time_s(k);
@@ -35,12 +36,12 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const mission::
     metrics.add_command(rec.command.thrust, rec.command.torque_body);
     if (on_step) on_step(rec);
 
-    const ActuatorInput input = saturate({rec.command.thrust, rec.command.torque_body}, config.actuator_limits);
-    for (uint32_t s = 0; s < timing.plant_substeps; ++s) rec.truth = rk4_step(rec.truth, input, config.vehicle, dt_plant);
+    plant.step({rec.command.thrust, rec.command.torque_body}, dt_att);
+    rec.truth = plant.state();
     result.steps = k + 1;
-    if (const std::string why = divergence_reason(rec.truth); !why.empty()) {
+    if (plant.diverged()) {
       result.diverged = true;
-      result.divergence_reason = why;
+      result.divergence_reason = plant.divergence_reason();
       result.divergence_time_s = timing.time_s(k + 1);
       break;
     }
@@ -48,6 +49,8 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const mission::
   metrics.finish(rec.truth.position, mission.reference_at(timing.stamp_ns(result.steps)).position);
   result.summary = metrics.summary();
   result.final_state = rec.truth;
+  result.touchdowns = plant.touchdowns();
+  result.max_touchdown_speed_mps = plant.max_touchdown_speed_mps();
   return result;
 }
 

@@ -11,6 +11,7 @@
 #include "sim/flight_metrics.hpp"
 #include "sim/loop_timing.hpp"
 #include "sim/measurement.hpp"
+#include "sim/plant.hpp"
 #include "sim/quadrotor.hpp"
 
 namespace pf::sim {
@@ -23,6 +24,7 @@ struct ClosedLoopConfig {
   double duration_s = 25.0;
   QuadrotorParams vehicle;
   ActuatorLimits actuator_limits;
+  GroundConfig ground;
   RigidBodyState initial;
 };
 
@@ -44,6 +46,8 @@ struct ClosedLoopResult {
   uint64_t steps = 0;
   FlightSummary summary;
   RigidBodyState final_state;
+  uint64_t touchdowns = 0;
+  double max_touchdown_speed_mps = 0.0;  // vertical, positive down; 0 if it never landed
 };
 
 ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const mission::Mission& mission,

@@ -83,29 +83,48 @@ const PositionLoopOutput& PbcController::update_position(const Eigen::Vector3d& 
   return position_;
 }
 
-AttitudeLoopOutput PbcController::update_attitude(const Eigen::Quaterniond& q,
-                                                  const Eigen::Vector3d& omega_body) const {
+void PbcController::attitude_law(const Eigen::Quaterniond& q_desired, const Eigen::Vector3d& omega_desired,
+                                 const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body,
+                                 AttitudeLoopOutput& out) const {
   const auto& g = config_.gains;
-  AttitudeLoopOutput out;
   // Error order matters: q (x) q_d* stabilises; q_d (x) q* is sign-inverted (PAPER.md, fact 2).
-  Eigen::Quaterniond q_error = q * position_.q_desired.conjugate();
+  Eigen::Quaterniond q_error = q * q_desired.conjugate();
   if (config_.short_way) q_error = math::short_way(q_error);
   const Eigen::Vector3d ln_error = math::quat_log(q_error);
   out.attitude_error = 2.0 * ln_error;
   const Eigen::Vector3d tau_u =
-      -2.0 * g.k_pr.cwiseProduct(ln_error) - g.k_vr.cwiseProduct(omega_body - position_.omega_desired);
+      -2.0 * g.k_pr.cwiseProduct(ln_error) - g.k_vr.cwiseProduct(omega_body - omega_desired);
   const Eigen::Vector3d j_omega = config_.inertia_diag.cwiseProduct(omega_body);
   out.torque_body = tau_u + omega_body.cross(j_omega);
+}
 
+void PbcController::apply_output_limits(AttitudeLoopOutput& out) const {
+  if (!config_.limits.enabled) return;
+  const PbcLimits& l = config_.limits;
+  out.thrust = std::clamp(out.thrust, l.min_thrust_n, l.max_thrust_n);
+  for (int i = 0; i < 3; ++i)
+    out.torque_body[i] = std::clamp(out.torque_body[i], -l.max_torque_nm, l.max_torque_nm);
+}
+
+AttitudeLoopOutput PbcController::update_attitude(const Eigen::Quaterniond& q,
+                                                  const Eigen::Vector3d& omega_body) const {
+  AttitudeLoopOutput out;
+  attitude_law(position_.q_desired, position_.omega_desired, q, omega_body, out);
   out.thrust = position_.thrust;
   if (config_.thrust_law == ThrustLaw::BodyZProjection) {
     out.thrust = std::max(0.0, position_.force_world.dot(q * Eigen::Vector3d::UnitZ()));
   }
-  if (config_.limits.enabled) {
-    const PbcLimits& l = config_.limits;
-    out.thrust = std::clamp(out.thrust, l.min_thrust_n, l.max_thrust_n);
-    for (int i = 0; i < 3; ++i) out.torque_body[i] = std::clamp(out.torque_body[i], -l.max_torque_nm, l.max_torque_nm);
-  }
+  apply_output_limits(out);
+  return out;
+}
+
+AttitudeLoopOutput PbcController::attitude_towards(const Eigen::Quaterniond& q_desired, double thrust,
+                                                   const Eigen::Quaterniond& q,
+                                                   const Eigen::Vector3d& omega_body) const {
+  AttitudeLoopOutput out;
+  attitude_law(q_desired, Eigen::Vector3d::Zero(), q, omega_body, out);
+  out.thrust = thrust;
+  apply_output_limits(out);
   return out;
 }
 

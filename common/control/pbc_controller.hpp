@@ -18,14 +18,14 @@ struct PositionLoopOutput {
   Eigen::Vector3d force_world = Eigen::Vector3d::Zero();  // F_u after limits [N]
   Eigen::Quaterniond q_desired = Eigen::Quaterniond::Identity();
   Eigen::Vector3d omega_desired = Eigen::Vector3d::Zero();
-  double thrust = 0.0;                                     // f_th = |F_u| after limits [N]
+  double thrust = 0.0;                                       // f_th = |F_u| after limits [N]
   Eigen::Vector3d position_error = Eigen::Vector3d::Zero();  // p - p_d
   Eigen::Vector3d velocity_error = Eigen::Vector3d::Zero();  // v - v_d
 };
 
 struct AttitudeLoopOutput {
-  double thrust = 0.0;                                    // [N]
-  Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();  // tau of eq. 20 after limits [N m]
+  double thrust = 0.0;                                       // [N]
+  Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();     // tau of eq. 20 after limits [N m]
   Eigen::Vector3d attitude_error = Eigen::Vector3d::Zero();  // 2 ln q_e [rad]
 };
 
@@ -46,6 +46,10 @@ class PbcController {
                                             const Reference& reference, double t);
   // One attitude-loop update, using the latest position-loop output.
   AttitudeLoopOutput update_attitude(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body) const;
+  // The same attitude law towards a q_d chosen by the caller (omega_d = 0) with a given thrust, for
+  // when no position loop runs (a failsafe descent). Limits apply as in update_attitude.
+  AttitudeLoopOutput attitude_towards(const Eigen::Quaterniond& q_desired, double thrust,
+                                      const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body) const;
 
   const PositionLoopOutput& position_output() const { return position_; }
   const PbcConfig& config() const { return config_; }
@@ -53,6 +57,11 @@ class PbcController {
 
  private:
   Eigen::Vector3d limit_force(const Eigen::Vector3d& force_world) const;
+  // Torque of eq. 20 with 34 before limits; fills out.attitude_error.
+  void attitude_law(const Eigen::Quaterniond& q_desired, const Eigen::Vector3d& omega_desired,
+                    const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body,
+                    AttitudeLoopOutput& out) const;
+  void apply_output_limits(AttitudeLoopOutput& out) const;
 
   PbcConfig config_;
   PositionLoopOutput position_;

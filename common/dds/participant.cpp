@@ -11,6 +11,7 @@
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/attributes/PublisherAttributes.h>
 #include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
@@ -176,11 +177,23 @@ fdds::Topic* Participant::topic_for(const std::string& topic, fdds::TypeSupport 
 }
 
 // The profile is looked up before the topic exists, so an unknown name leaves nothing behind.
-fdds::DataWriter* Participant::create_writer(const std::string& name, fdds::TypeSupport type,
-                                             fdds::DataWriterListener* listener) {
+std::string qos_profile_name(const std::string& topic, QosSet set) {
+    if (set == QosSet::Lockstep) return topic;
+    ensure_profiles_loaded();
+    const std::string name = (set == QosSet::Realtime ? "realtime:" : "realtime-recorder:") + topic;
+    namespace xml = eprosima::fastrtps::xmlparser;
+    eprosima::fastrtps::SubscriberAttributes sub;
+    eprosima::fastrtps::PublisherAttributes pub;
+    const bool exists = xml::XMLProfileManager::fillSubscriberAttributes(name, sub, false) == xml::XMLP_ret::XML_OK ||
+                        xml::XMLProfileManager::fillPublisherAttributes(name, pub, false) == xml::XMLP_ret::XML_OK;
+    return exists ? name : topic;
+}
+
+fdds::DataWriter* Participant::create_writer(const std::string& name, const std::string& profile,
+                                             fdds::TypeSupport type, fdds::DataWriterListener* listener) {
     fdds::DataWriterQos qos;
-    if (publisher_->get_datawriter_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK) {
-        throw DdsError("unknown topic " + name + ": no data_writer profile of that name in " +
+    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("unknown topic " + name + ": no data_writer profile '" + profile + "' in " +
                        profiles_path());
     }
     fdds::Topic* topic = topic_for(name, std::move(type));
@@ -192,15 +205,16 @@ fdds::DataWriter* Participant::create_writer(const std::string& name, fdds::Type
     return writer;
 }
 
-void Participant::create_reader(const std::string& name, fdds::TypeSupport type,
+void Participant::create_reader(const std::string& name, const std::string& profile, fdds::TypeSupport type,
                                 fdds::DataReaderListener* listener) {
     fdds::DataReaderQos qos;
-    if (subscriber_->get_datareader_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK) {
-        throw DdsError("unknown topic " + name + ": no data_reader profile of that name in " +
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+        throw DdsError("unknown topic " + name + ": no data_reader profile '" + profile + "' in " +
                        profiles_path());
     }
     fdds::Topic* topic = topic_for(name, std::move(type));
-    const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
+    const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
+                                                         << fdds::StatusMask::requested_deadline_missed();
     if (subscriber_->create_datareader(topic, qos, listener, mask) == nullptr) {
         throw DdsError("cannot create DDS reader for topic " + name + " (inconsistent QoS in profile)");
     }

@@ -31,6 +31,16 @@ namespace pf::dds {
 
 class Participant;
 
+// Which family of QoS profiles an endpoint takes (common/dds/profiles.xml). Lockstep loses
+// nothing: every topic reliable, transient-local and deep. Realtime is what a vehicle expects:
+// sensor streams best effort keep-last 1, commands reliable keep-last 1 volatile with a deadline.
+// RealtimeRecorder: readers that match the realtime writers but keep a deep history, so a
+// recorder records what arrives. A topic without a profile in the chosen family uses its
+// lockstep profile (the name of the topic itself).
+enum class QosSet { Lockstep, Realtime, RealtimeRecorder };
+// "realtime:pf/vehicle/imu" for (pf/vehicle/imu, Realtime); the topic itself for Lockstep.
+std::string qos_profile_name(const std::string& topic, QosSet set);
+
 namespace detail {
 
 // Shared between a handle and its Participant, so a handle that outlives the Participant is
@@ -88,6 +98,19 @@ public:
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
         matches.update(status.current_count);
     }
+
+    void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
+                                      const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
+        if (!on_deadline_missed) return;
+        try {
+            on_deadline_missed();
+        } catch (const std::exception& e) {
+            log_callback_failure(topic, e.what());
+        }
+    }
+
+    // Set before the reader is created; only readers whose profile has a deadline call it.
+    std::function<void()> on_deadline_missed;
 
     std::function<void(const T&)> on_sample;
     // Set instead of on_sample by make_reader_with_info (source timestamp etc.).
@@ -163,24 +186,28 @@ public:
 
     // QoS comes from the data_writer profile named exactly `topic`; unknown topic -> DdsError.
     template <class PubSubType>
-    Writer<typename PubSubType::type> make_writer(const std::string& topic) {
+    Writer<typename PubSubType::type> make_writer(const std::string& topic, QosSet qos = QosSet::Lockstep) {
         auto state = std::make_shared<detail::WriterState>();
         state->topic = topic;
-        state->writer.store(
-            create_writer(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()), state.get()));
+        state->writer.store(create_writer(topic, qos_profile_name(topic, qos),
+                                          eprosima::fastdds::dds::TypeSupport(new PubSubType()), state.get()));
         keep(state);
         return Writer<typename PubSubType::type>(std::move(state));
     }
 
     // QoS comes from the data_reader profile named exactly `topic`; unknown topic -> DdsError.
     // `on_sample` runs on a DDS listener thread for every valid sample, in arrival order.
+    // `on_deadline_missed` runs on a DDS thread when the profile's deadline passes without a sample.
     template <class PubSubType>
     Reader<typename PubSubType::type> make_reader(
-        const std::string& topic, std::function<void(const typename PubSubType::type&)> on_sample) {
+        const std::string& topic, std::function<void(const typename PubSubType::type&)> on_sample,
+        QosSet qos = QosSet::Lockstep, std::function<void()> on_deadline_missed = {}) {
         auto state = std::make_shared<detail::ReaderState<typename PubSubType::type>>();
         state->topic = topic;
         state->on_sample = std::move(on_sample);
-        create_reader(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()), state.get());
+        state->on_deadline_missed = std::move(on_deadline_missed);
+        create_reader(topic, qos_profile_name(topic, qos), eprosima::fastdds::dds::TypeSupport(new PubSubType()),
+                      state.get());
         keep(state);
         return Reader<typename PubSubType::type>(std::move(state));
     }
@@ -189,11 +216,13 @@ public:
     template <class PubSubType>
     Reader<typename PubSubType::type> make_reader_with_info(
         const std::string& topic,
-        std::function<void(const typename PubSubType::type&, const eprosima::fastdds::dds::SampleInfo&)> on_sample) {
+        std::function<void(const typename PubSubType::type&, const eprosima::fastdds::dds::SampleInfo&)> on_sample,
+        QosSet qos = QosSet::Lockstep) {
         auto state = std::make_shared<detail::ReaderState<typename PubSubType::type>>();
         state->topic = topic;
         state->on_sample_with_info = std::move(on_sample);
-        create_reader(topic, eprosima::fastdds::dds::TypeSupport(new PubSubType()), state.get());
+        create_reader(topic, qos_profile_name(topic, qos), eprosima::fastdds::dds::TypeSupport(new PubSubType()),
+                      state.get());
         keep(state);
         return Reader<typename PubSubType::type>(std::move(state));
     }
@@ -221,10 +250,11 @@ public:
 private:
     eprosima::fastdds::dds::Topic* topic_for(const std::string& topic,
                                              eprosima::fastdds::dds::TypeSupport type);
-    eprosima::fastdds::dds::DataWriter* create_writer(const std::string& topic,
+    eprosima::fastdds::dds::DataWriter* create_writer(const std::string& topic, const std::string& profile,
                                                       eprosima::fastdds::dds::TypeSupport type,
                                                       eprosima::fastdds::dds::DataWriterListener* listener);
-    void create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
+    void create_reader(const std::string& topic, const std::string& profile,
+                       eprosima::fastdds::dds::TypeSupport type,
                        eprosima::fastdds::dds::DataReaderListener* listener);
     void keep(std::shared_ptr<detail::EndpointState> state);
     // $PF_RUN_DIR/published-<node_name>.json with written_counts(); no-op without PF_RUN_DIR.

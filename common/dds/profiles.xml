@@ -472,4 +472,446 @@
     </qos>
   </data_reader>
 
+  <!-- pf/vehicle/control (ARM, DISARM, KILL): reliable, VOLATILE, KEEP_LAST 16, in every clock
+       mode: a vehicle or controller that joins late must never be handed an old ARM or KILL -->
+  <data_writer profile_name="pf/vehicle/control">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>512</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>16</max_samples_per_instance>
+        <allocated_samples>16</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/vehicle/control">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>512</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>16</max_samples_per_instance>
+        <allocated_samples>16</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- pf/vehicle/status: reliable, transient_local, KEEP_LAST 4096 (lockstep: the recorder loses nothing) -->
+  <data_writer profile_name="pf/vehicle/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/vehicle/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- ===================== realtime: what a vehicle expects =====================
+       Sensor streams best effort, keep-last 1, volatile: only the newest sample matters and a
+       late joiner gets nothing old. Commands reliable, keep-last 1, volatile, with a deadline of
+       5 periods at 500 Hz (10 ms): a missed deadline feeds the vehicle's staleness check.
+       Set-points and the vehicle status are state: reliable, transient-local, keep-last 1, so a
+       late joiner gets the one in force. Topics without a realtime profile use the lockstep one. -->
+  <data_writer profile_name="realtime:pf/mocap/pose">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_writer>
+  <data_reader profile_name="realtime:pf/mocap/pose">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="realtime:pf/vehicle/imu">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_writer>
+  <data_reader profile_name="realtime:pf/vehicle/imu">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="realtime:pf/sim/truth">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_writer>
+  <data_reader profile_name="realtime:pf/sim/truth">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="realtime:pf/controller/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_writer>
+  <data_reader profile_name="realtime:pf/controller/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="realtime:pf/vehicle/command">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="realtime:pf/vehicle/command">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <deadline><period><sec>0</sec><nanosec>10000000</nanosec></period></deadline>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="realtime:pf/setpoint">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="realtime:pf/setpoint">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_writer profile_name="realtime:pf/vehicle/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="realtime:pf/vehicle/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>32</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>1</max_samples_per_instance>
+        <allocated_samples>1</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
+  <!-- realtime-recorder: readers that match the realtime writers (best effort where they are,
+       volatile) with a deep history, so a recorder records what arrives; gaps are counted from
+       the writers' sequence numbers instead of being repaired. -->
+  <data_reader profile_name="realtime-recorder:pf/mocap/pose">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_reader profile_name="realtime-recorder:pf/vehicle/imu">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_reader profile_name="realtime-recorder:pf/sim/truth">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_reader profile_name="realtime-recorder:pf/controller/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_reader profile_name="realtime-recorder:pf/vehicle/command">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_reader profile_name="realtime-recorder:pf/setpoint">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <data_reader profile_name="realtime-recorder:pf/vehicle/status">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
 </profiles>

@@ -31,6 +31,8 @@ bool visit_topic_type(std::string_view topic, F&& f) {
     if (topic == kHealth) return f(TypeTag<pf::msg::NodeHealthPubSubType>{}), true;
     if (topic == kLockstepClock) return f(TypeTag<pf::msg::LockstepClockPubSubType>{}), true;
     if (topic == kLockstepAck) return f(TypeTag<pf::msg::LockstepAckPubSubType>{}), true;
+    if (topic == kVehicleControl) return f(TypeTag<pf::msg::VehicleControlPubSubType>{}), true;
+    if (topic == kVehicleStatus) return f(TypeTag<pf::msg::VehicleStatusPubSubType>{}), true;
     return false;
 }
 

@@ -9,6 +9,8 @@ inline constexpr const char* kImu = "pf/vehicle/imu";
 inline constexpr const char* kCommand = "pf/vehicle/command";
 inline constexpr const char* kControllerStatus = "pf/controller/status";
 inline constexpr const char* kSetpoint = "pf/setpoint";
+inline constexpr const char* kVehicleControl = "pf/vehicle/control";
+inline constexpr const char* kVehicleStatus = "pf/vehicle/status";
 inline constexpr const char* kSimTruth = "pf/sim/truth";
 inline constexpr const char* kJoystickRaw = "pf/joystick/raw";
 inline constexpr const char* kHealth = "pf/health";
@@ -18,6 +20,7 @@ inline constexpr const char* kLockstepAck = "pf/lockstep/ack";
 inline constexpr const char* kAllTopics[] = {
     kMocapPose, kImu,         kCommand, kControllerStatus, kSetpoint,
     kSimTruth,  kJoystickRaw, kHealth,  kLockstepClock,    kLockstepAck,
+    kVehicleControl, kVehicleStatus,
 };
 
 }  // namespace pf::dds

@@ -2,39 +2,82 @@
 
 #include <spdlog/spdlog.h>
 
+#include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
 
 namespace pf::controller {
+namespace {
+// Realtime: how often the watchdog looks at the ages when no sample arrives.
+constexpr auto kCheckPeriod = std::chrono::milliseconds(1);
+// A status sample every this many IMU steps while no pose drives the position loop (failsafe).
+constexpr uint64_t kFailsafeStatusEvery = 10;
+const char* mode_name(Mode m) {
+  switch (m) {
+    case Mode::Idle: return "IDLE";
+    case Mode::Flying: return "FLYING";
+    case Mode::Failsafe: return "FAILSAFE";
+  }
+  return "?";
+}
+}  // namespace
 
 ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle, const control::ControllerProfile& profile,
-                               service::ClockMode clock)
-    : vehicle_(vehicle), clock_(clock), core_(profile) {
-  command_writer_ = participant.make_writer<pf::msg::ActuatorCommandPubSubType>(dds::kCommand);
-  status_writer_ = participant.make_writer<pf::msg::ControllerStatusPubSubType>(dds::kControllerStatus);
+                               const ControllerNodeConfig& config, dds::HealthPublisher& health)
+    : vehicle_(vehicle),
+      config_(config),
+      lockstep_(config.clock == service::ClockMode::Lockstep),
+      fault_(service::parse_lockstep_fault(config.fault, lockstep_, {"stop"})),
+      core_(profile, config.failsafe),
+      health_(health) {
+  const auto qos = lockstep_ ? dds::QosSet::Lockstep : dds::QosSet::Realtime;
+  core_.set_arm_when_ready(lockstep_ && config_.arm_at_start);
+  command_writer_ = participant.make_writer<pf::msg::ActuatorCommandPubSubType>(dds::kCommand, qos);
+  status_writer_ = participant.make_writer<pf::msg::ControllerStatusPubSubType>(dds::kControllerStatus, qos);
   auto mine = [this](auto&& msg) { return msg.vehicle_id() == vehicle_; };
-  pose_reader_ = participant.make_reader<pf::msg::MocapPosePubSubType>(dds::kMocapPose, [this, mine](const auto& m) {
-    if (mine(m)) events_.push(m);
-  });
-  imu_reader_ = participant.make_reader<pf::msg::ImuStatePubSubType>(dds::kImu, [this, mine](const auto& m) {
-    if (mine(m)) events_.push(m);
-  });
-  setpoint_reader_ = participant.make_reader<pf::msg::SetpointPubSubType>(dds::kSetpoint, [this, mine](const auto& m) {
-    if (mine(m)) events_.push(m);
-  });
-  if (clock_ == service::ClockMode::Lockstep) {
+  pose_reader_ = participant.make_reader<pf::msg::MocapPosePubSubType>(
+      dds::kMocapPose, [this, mine](const auto& m) { if (mine(m)) events_.push(m); }, qos);
+  imu_reader_ = participant.make_reader<pf::msg::ImuStatePubSubType>(
+      dds::kImu, [this, mine](const auto& m) { if (mine(m)) events_.push(m); }, qos);
+  setpoint_reader_ = participant.make_reader<pf::msg::SetpointPubSubType>(
+      dds::kSetpoint, [this, mine](const auto& m) { if (mine(m)) events_.push(m); }, qos);
+  control_reader_ = participant.make_reader<pf::msg::VehicleControlPubSubType>(
+      dds::kVehicleControl, [this, mine](const auto& m) { if (mine(m)) events_.push(m); });
+  if (lockstep_) {
+    ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
     clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
-        dds::kLockstepClock, [this, mine](const auto& m) {
-          if (mine(m)) events_.push(m);
-        });
+        dds::kLockstepClock, [this, mine](const auto& m) { if (mine(m)) events_.push(m); });
   }
+  const auto& f = core_.failsafe_config();
+  spdlog::info("watchdog: pose {:.4f} s, IMU {:.4f} s, set-point {:.1f} s; failsafe descent {:.2f} m/s",
+               f.pose_timeout_s, f.imu_timeout_s, f.setpoint_timeout_s, f.descent_speed_mps);
 }
 
-void ControllerNode::handle_setpoint(const pf::msg::Setpoint& s) {
+void ControllerNode::on_mode_change() {
+  const Mode mode = core_.mode();
+  const std::string& reason = core_.mode_reason();
+  if (mode == last_mode_ && reason == last_reason_) return;
+  // Once per change: a flapping input must not flood the log.
+  if (mode == Mode::Failsafe) {
+    spdlog::warn("mode {}: {}", mode_name(mode), reason);
+  } else {
+    spdlog::info("mode {}{}{}", mode_name(mode), reason.empty() ? "" : ": ", reason);
+  }
+  last_mode_ = mode;
+  last_reason_ = reason;
+  health_.set(mode == Mode::Failsafe ? pf::msg::HEALTH_DEGRADED : pf::msg::HEALTH_READY,
+              std::string("mode ") + mode_name(mode) + (reason.empty() ? "" : ": " + reason));
+}
+
+void ControllerNode::check(uint64_t now_ns) {
+  if (core_.check(now_ns)) on_mode_change();
+}
+
+void ControllerNode::handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns) {
   control::Reference r;
   r.position = service::to_eigen(s.position());
   r.velocity = service::to_eigen(s.velocity());
   r.yaw = s.yaw();
-  if (!core_.accept_setpoint(r)) {
+  if (!core_.accept_setpoint(r, now_ns)) {
     // Rate-limited: a flood of bad set-points must not flood the log either.
     const uint64_t n = core_.setpoints_rejected();
     if (n <= 5 || n % 100 == 0) {
@@ -42,14 +85,14 @@ void ControllerNode::handle_setpoint(const pf::msg::Setpoint& s) {
                    s.seq(), n, core_.reference().position.x(), core_.reference().position.y(), core_.reference().position.z());
     }
   }
+  on_mode_change();
 }
 
-void ControllerNode::handle_pose(const pf::msg::MocapPose& p) {
-  if (!core_.on_pose(service::to_eigen(p.position()), service::to_eigen(p.velocity()), p.tracking_valid(), p.stamp_ns())) return;
+void ControllerNode::publish_status(uint64_t stamp_ns, uint64_t now_ns) {
   const auto& out = core_.position_output();
   pf::msg::ControllerStatus st;
   st.vehicle_id(vehicle_);
-  st.stamp_ns(p.stamp_ns());
+  st.stamp_ns(stamp_ns);
   st.mode(static_cast<uint8_t>(core_.mode()));
   st.force_world(service::to_array(out.force_world));
   st.q_desired(service::to_array(out.q_desired));
@@ -57,58 +100,114 @@ void ControllerNode::handle_pose(const pf::msg::MocapPose& p) {
   st.thrust(out.thrust);
   st.position_error(service::to_array(out.position_error));
   st.velocity_error(service::to_array(out.velocity_error));
+  st.attitude_error(service::to_array(core_.last_attitude_output().attitude_error));
   st.setpoints_rejected(core_.setpoints_rejected());
+  st.inputs_fresh(core_.inputs_fresh(now_ns));
+  st.mode_reason(core_.mode_reason().substr(0, 160));
   status_writer_.write(st);
 }
 
-void ControllerNode::handle_imu(const pf::msg::ImuState& imu) {
-  const auto out = core_.on_attitude(service::to_eigen(imu.orientation()), service::to_eigen(imu.omega_body()));
-  // In real time an idle controller stays silent: the first command arms the vehicle.
-  if (clock_ == service::ClockMode::Realtime && core_.mode() == Mode::Idle) return;
+void ControllerNode::handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns) {
+  const bool ran = core_.on_pose(service::to_eigen(p.position()), service::to_eigen(p.orientation()),
+                                 service::to_eigen(p.velocity()), p.tracking_valid(), p.stamp_ns(), now_ns);
+  on_mode_change();
+  if (ran) publish_status(p.stamp_ns(), now_ns);
+}
+
+bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
+  const auto out = core_.on_attitude(service::to_eigen(imu.orientation()), service::to_eigen(imu.omega_body()), now_ns);
+  on_mode_change();
+  ++imu_steps_;
+  if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0) publish_status(imu.stamp_ns(), now_ns);
+  if (!out) return false;
+  if (fault_.active(imu.stamp_ns())) {
+    if (!fault_logged_) spdlog::warn("fault injected: commands stopped at t = {:.3f} s", imu.stamp_ns() * 1e-9);
+    fault_logged_ = true;
+    return false;
+  }
   pf::msg::ActuatorCommand c;
   c.vehicle_id(vehicle_);
   c.stamp_ns(imu.stamp_ns());
   c.state_stamp_ns(imu.stamp_ns());
   c.seq(commands_sent_++);
-  c.thrust(out.thrust);
-  c.torque_body(service::to_array(out.torque_body));
+  c.thrust(out->thrust);
+  c.torque_body(service::to_array(out->torque_body));
+  c.controller_mode(static_cast<uint8_t>(core_.mode()));
+  c.inputs_fresh(core_.inputs_fresh(now_ns));
   command_writer_.write(c);
   last_command_ = c;
+  return true;
+}
+
+void ControllerNode::handle_control(const pf::msg::VehicleControl& c, uint64_t now_ns) {
+  const std::string sender = c.sender().to_string();
+  if (c.action() == pf::msg::CONTROL_ARM) {
+    std::string why;
+    if (core_.arm(now_ns, &why)) {
+      spdlog::info("ARM from '{}': flying", sender);
+    } else {
+      spdlog::warn("ARM from '{}' refused: {}", sender, why);
+    }
+  } else if (c.action() == pf::msg::CONTROL_DISARM || c.action() == pf::msg::CONTROL_KILL) {
+    core_.disarm();
+    spdlog::info("{} from '{}': idle", c.action() == pf::msg::CONTROL_KILL ? "KILL" : "DISARM", sender);
+  }
+  on_mode_change();
 }
 
 bool ControllerNode::try_answer_control() {
   const auto& clock = *pending_control_;
-  // Inputs of this step: the IMU sample stamped now, and exactly as many poses and set-points as
-  // the sensors reported having published.
-  if (poses_received_ < clock.mocap_count() || setpoints_received_ < clock.setpoint_count()) return false;
-  while (!pending_imu_.empty() && pending_imu_.front().stamp_ns() < clock.stamp_ns()) pending_imu_.pop_front();
-  if (pending_imu_.empty() || pending_imu_.front().stamp_ns() != clock.stamp_ns()) return false;
-  for (const auto& s : pending_setpoints_) handle_setpoint(s);
+  // Inputs of this step: exactly as many poses, set-points and IMU samples as the sensors and
+  // the plant reported having published.
+  if (poses_received_ < clock.mocap_count() || setpoints_received_ < clock.setpoint_count() ||
+      imu_received_ < clock.imu_count()) {
+    return false;
+  }
+  const uint64_t now = clock.stamp_ns();
+  for (const auto& s : pending_setpoints_) handle_setpoint(s, now);
   pending_setpoints_.clear();
-  for (const auto& p : pending_poses_) handle_pose(p);
+  for (const auto& p : pending_poses_) handle_pose(p, now);
   pending_poses_.clear();
-  handle_imu(pending_imu_.front());
-  pending_imu_.pop_front();
+  while (!pending_imu_.empty() && pending_imu_.front().stamp_ns() < now) pending_imu_.pop_front();
+  bool sent = false;
+  if (!pending_imu_.empty() && pending_imu_.front().stamp_ns() == now) {
+    sent = handle_imu(pending_imu_.front(), now);
+    pending_imu_.pop_front();
+  } else {
+    check(now);  // no IMU sample this step: the watchdog still runs on simulated time
+  }
+  if (!sent) service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, clock.step(), commands_sent_);
+  last_answered_step_ = clock.step();
   pending_control_.reset();
   return true;
 }
 
 int ControllerNode::run() {
-  const bool lockstep = clock_ == service::ClockMode::Lockstep;
+  auto next_check = std::chrono::steady_clock::now();
   while (!dds::StopSignal::requested()) {
-    auto event = events_.pop(std::chrono::milliseconds(200));
+    auto event = events_.pop(lockstep_ ? std::chrono::milliseconds(200) : kCheckPeriod);
+    if (!lockstep_ && std::chrono::steady_clock::now() >= next_check) {
+      check(service::monotonic_ns());
+      next_check = std::chrono::steady_clock::now() + kCheckPeriod;
+    }
     if (!event) continue;
+    const uint64_t now = lockstep_ ? 0 : service::monotonic_ns();
     if (auto* s = std::get_if<pf::msg::Setpoint>(&*event)) {
       ++setpoints_received_;
-      if (lockstep) pending_setpoints_.push_back(*s);
-      else handle_setpoint(*s);
+      if (lockstep_) pending_setpoints_.push_back(*s);
+      else handle_setpoint(*s, now);
     } else if (auto* p = std::get_if<pf::msg::MocapPose>(&*event)) {
       ++poses_received_;
-      if (lockstep) pending_poses_.push_back(*p);
-      else handle_pose(*p);
+      if (lockstep_) pending_poses_.push_back(*p);
+      else handle_pose(*p, now);
     } else if (auto* imu = std::get_if<pf::msg::ImuState>(&*event)) {
-      if (lockstep) pending_imu_.push_back(*imu);
-      else handle_imu(*imu);
+      ++imu_received_;
+      if (lockstep_) pending_imu_.push_back(*imu);
+      else handle_imu(*imu, now);
+    } else if (auto* control = std::get_if<pf::msg::VehicleControl>(&*event)) {
+      // Lockstep: simulated time of the last step answered; an operator's ARM is not part of
+      // the deterministic schedule anyway.
+      handle_control(*control, lockstep_ ? (last_command_ ? last_command_->stamp_ns() : 0) : now);
     } else {
       const auto& clock = std::get<pf::msg::LockstepClock>(*event);
       if (clock.phase() == pf::msg::PHASE_END) {
@@ -117,13 +216,18 @@ int ControllerNode::run() {
         return 0;
       }
       if (clock.phase() != pf::msg::PHASE_CONTROL) continue;
-      if (last_command_ && last_command_->state_stamp_ns() == clock.stamp_ns()) {
-        command_writer_.write(*last_command_);  // the plant re-sent the phase: answer again
+      if (last_answered_step_ == clock.step()) {
+        // The plant re-sent the phase: answer again, the same way.
+        if (last_command_ && last_command_->state_stamp_ns() == clock.stamp_ns()) {
+          command_writer_.write(*last_command_);
+        } else {
+          service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, clock.step(), commands_sent_);
+        }
         continue;
       }
       pending_control_ = clock;
     }
-    if (lockstep && pending_control_) try_answer_control();
+    if (lockstep_ && pending_control_) try_answer_control();
   }
   return 0;
 }

@@ -1,7 +1,9 @@
 #pragma once
-// pf-controller's DDS shell: attitude loop on each IMU sample, position loop on each mocap
-// sample. In lockstep it answers each control phase once it holds exactly the inputs of that
-// step (the counts in the clock sample say how many), so every run computes the same bits.
+// pf-controller's DDS shell around ControllerCore: attitude loop on each IMU sample, position
+// loop on each mocap sample, ARM/DISARM/KILL from pf/vehicle/control, and the watchdog's clock.
+// In lockstep it answers each control phase once it holds exactly the inputs of that step (the
+// counts in the clock sample say how many), so every run computes the same bits; its clock is
+// then simulated time, so a fault is detected at the same step in every run.
 #include <deque>
 #include <variant>
 
@@ -9,41 +11,65 @@
 #include "dds/app.hpp"
 #include "support/clock_mode.hpp"
 #include "support/event_queue.hpp"
+#include "support/fault.hpp"
 
 namespace pf::controller {
+
+struct ControllerNodeConfig {
+  service::ClockMode clock = service::ClockMode::Lockstep;
+  FailsafeConfig failsafe;
+  bool arm_at_start = true;  // lockstep: armed the first time its inputs are ready
+  std::string fault;         // --fault stop@SECONDS (lockstep tests): no command from then on
+};
 
 class ControllerNode {
  public:
   ControllerNode(dds::Participant& participant, uint32_t vehicle, const control::ControllerProfile& profile,
-                 service::ClockMode clock);
+                 const ControllerNodeConfig& config, dds::HealthPublisher& health);
   int run();
 
  private:
-  using Event = std::variant<pf::msg::MocapPose, pf::msg::ImuState, pf::msg::Setpoint, pf::msg::LockstepClock>;
-  void handle_setpoint(const pf::msg::Setpoint& s);
-  void handle_pose(const pf::msg::MocapPose& p);
-  void handle_imu(const pf::msg::ImuState& imu);
+  using Event = std::variant<pf::msg::MocapPose, pf::msg::ImuState, pf::msg::Setpoint, pf::msg::LockstepClock,
+                             pf::msg::VehicleControl>;
+  void handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns);
+  void handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns);
+  // Returns whether a command was sent.
+  bool handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns);
+  void handle_control(const pf::msg::VehicleControl& c, uint64_t now_ns);
+  void check(uint64_t now_ns);
+  void publish_status(uint64_t stamp_ns, uint64_t now_ns);
+  void on_mode_change();
   bool try_answer_control();
 
   uint32_t vehicle_;
-  service::ClockMode clock_;
+  ControllerNodeConfig config_;
+  bool lockstep_;
+  service::Fault fault_;
   ControllerCore core_;
+  dds::HealthPublisher& health_;
   service::EventQueue<Event> events_;
   dds::Writer<pf::msg::ActuatorCommand> command_writer_;
   dds::Writer<pf::msg::ControllerStatus> status_writer_;
+  dds::Writer<pf::msg::LockstepAck> ack_writer_;
   dds::Reader<pf::msg::MocapPose> pose_reader_;
   dds::Reader<pf::msg::ImuState> imu_reader_;
   dds::Reader<pf::msg::Setpoint> setpoint_reader_;
   dds::Reader<pf::msg::LockstepClock> clock_reader_;
+  dds::Reader<pf::msg::VehicleControl> control_reader_;
 
   // Lockstep: inputs held until the control phase that they belong to.
   std::deque<pf::msg::Setpoint> pending_setpoints_;
   std::deque<pf::msg::MocapPose> pending_poses_;
   std::deque<pf::msg::ImuState> pending_imu_;
-  uint64_t setpoints_received_ = 0, poses_received_ = 0;
+  uint64_t setpoints_received_ = 0, poses_received_ = 0, imu_received_ = 0;
   std::optional<pf::msg::LockstepClock> pending_control_;
   std::optional<pf::msg::ActuatorCommand> last_command_;
+  std::optional<uint64_t> last_answered_step_;
   uint64_t commands_sent_ = 0;
+  uint64_t imu_steps_ = 0;
+  Mode last_mode_ = Mode::Idle;
+  std::string last_reason_;
+  bool fault_logged_ = false;
 };
 
 }  // namespace pf::controller

@@ -11,6 +11,7 @@ vars:
 processes:
   - name: logger
     exec: pf-logger
+    args: ["--clock", "realtime"]
   - name: controller
     exec: pf-controller
     args: ["--clock", "realtime", "--profile", "${profile}"]

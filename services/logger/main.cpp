@@ -89,6 +89,12 @@ int main(int argc, char** argv) {
         ->type_name("BYTES")
         ->capture_default_str();
     app.add_flag("--exit-on-end", exit_on_end, "exit 0 after acknowledging the lockstep END");
+    std::string clock = "lockstep";
+    app.add_option("--clock", clock,
+                   "lockstep: reliable readers that lose nothing; realtime: readers that match the realtime "
+                   "(best-effort) writers, recording what arrives and counting gaps per topic in summary.json")
+        ->check(CLI::IsMember({"lockstep", "realtime"}))
+        ->capture_default_str();
     app.footer(help_footer());
     CLI11_PARSE(app, argc, argv);
 
@@ -98,6 +104,7 @@ int main(int argc, char** argv) {
 
         pf::logger::RecorderOptions options;
         options.domain = common.domain;
+        options.qos = clock == "realtime" ? pf::dds::QosSet::RealtimeRecorder : pf::dds::QosSet::Lockstep;
         options.vehicle = common.vehicle;
         options.out_dir = out_dir;
         options.topic_regex = topic_regex;

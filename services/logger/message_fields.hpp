@@ -45,6 +45,8 @@ void visit_fields(const pf::msg::ActuatorCommand& m, V& v) {
     v("seq", m.seq());
     v("thrust", m.thrust());
     v("torque_body", m.torque_body());
+    v("controller_mode", m.controller_mode());
+    v("inputs_fresh", m.inputs_fresh());
 }
 
 template <class V>
@@ -60,6 +62,34 @@ void visit_fields(const pf::msg::ControllerStatus& m, V& v) {
     v("velocity_error", m.velocity_error());
     v("attitude_error", m.attitude_error());
     v("setpoints_rejected", m.setpoints_rejected());
+    v("inputs_fresh", m.inputs_fresh());
+    v("mode_reason", m.mode_reason());
+}
+
+template <class V>
+void visit_fields(const pf::msg::VehicleControl& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("seq", m.seq());
+    v("action", m.action());
+    v("sender", m.sender());
+}
+
+template <class V>
+void visit_fields(const pf::msg::VehicleStatus& m, V& v) {
+    v("vehicle_id", m.vehicle_id());
+    v("stamp_ns", m.stamp_ns());
+    v("arming", m.arming());
+    v("motors_on", m.motors_on());
+    v("command_fresh", m.command_fresh());
+    v("armable", m.armable());
+    v("commands_accepted", m.commands_accepted());
+    v("commands_refused", m.commands_refused());
+    v("commands_clamped", m.commands_clamped());
+    v("deadline_misses", m.deadline_misses());
+    v("stale_cuts", m.stale_cuts());
+    v("last_control_sender", m.last_control_sender());
+    v("reason", m.reason());
 }
 
 template <class V>
@@ -102,6 +132,9 @@ void visit_fields(const pf::msg::LockstepClock& m, V& v) {
     v("phase", m.phase());
     v("mocap_count", m.mocap_count());
     v("setpoint_count", m.setpoint_count());
+    v("imu_count", m.imu_count());
+    v("command_count", m.command_count());
+    v("status_count", m.status_count());
 }
 
 template <class V>

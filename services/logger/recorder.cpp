@@ -59,6 +59,8 @@ void with_topic_type(const std::string& topic, F&& f) {
     if (topic == dds::kHealth) return f.template operator()<pf::msg::NodeHealthPubSubType>();
     if (topic == dds::kLockstepClock) return f.template operator()<pf::msg::LockstepClockPubSubType>();
     if (topic == dds::kLockstepAck) return f.template operator()<pf::msg::LockstepAckPubSubType>();
+    if (topic == dds::kVehicleControl) return f.template operator()<pf::msg::VehicleControlPubSubType>();
+    if (topic == dds::kVehicleStatus) return f.template operator()<pf::msg::VehicleStatusPubSubType>();
     throw std::logic_error("pf-logger has no message type for topic " + topic);
 }
 
@@ -76,6 +78,7 @@ struct Recorder::Channel {
     std::map<eprosima::fastrtps::rtps::GUID_t, eprosima::fastrtps::rtps::SequenceNumber_t> last_sequence;
 
     std::atomic<std::uint64_t> count{0};
+    std::atomic<std::uint64_t> gaps{0};  // samples skipped in some writer's sequence numbers
     std::atomic<std::uint64_t> vehicle_count{0};  // samples of options.vehicle
 };
 
@@ -160,6 +163,7 @@ Recorder::Recorder(RecorderOptions options)
     command_channel_ = channel(dds::kCommand);
     mocap_channel_ = channel(dds::kMocapPose);
     setpoint_channel_ = channel(dds::kSetpoint);
+    vehicle_status_channel_ = channel(dds::kVehicleStatus);
 
     participant_ = std::make_unique<dds::Participant>(options_.domain, kLoggerNodeName);
     ack_writer_ = participant_->make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
@@ -185,7 +189,7 @@ void Recorder::subscribe(Channel& channel) {
             on_sample(*target, &m, info);
         };
     }
-    auto reader = participant_->make_reader_with_info<PubSubType>(channel.topic, std::move(callback));
+    auto reader = participant_->make_reader_with_info<PubSubType>(channel.topic, std::move(callback), options_.qos);
     channel.matched = [reader] { return reader.matched(); };
 }
 
@@ -208,6 +212,8 @@ void Recorder::on_sample(Channel& channel, const void* message, const eprosima::
         auto [last, first_from_writer] = channel.last_sequence.try_emplace(identity.writer_guid(), identity.sequence_number());
         if (!first_from_writer) {
             if (identity.sequence_number() <= last->second) return;
+            const auto skipped = (identity.sequence_number() - last->second).to64long() - 1;
+            if (skipped > 0) channel.gaps.fetch_add(static_cast<std::uint64_t>(skipped));
             last->second = identity.sequence_number();
         }
         const RecordedSample sample{message, received, channel.count.load(), source_time_ns(info)};
@@ -237,7 +243,7 @@ void Recorder::queue_progress(const pf::msg::LockstepClock& clock) {
         // Re-sent clocks repeat a step; steps only grow.
         if (last_queued_step_ && clock.step() <= *last_queued_step_) return;
         last_queued_step_ = clock.step();
-        unrecorded_steps_.push_back(EndRequest{clock.step(), clock.mocap_count(), clock.setpoint_count()});
+        unrecorded_steps_.push_back(EndRequest::of(clock));
         progress_pending_.store(true);
     }
     advance_progress();
@@ -275,7 +281,7 @@ void Recorder::on_clock(const pf::msg::LockstepClock& clock) {
             (pending_end_ && pending_end_->step == clock.step())) {
             return;
         }
-        pending_end_ = EndRequest{clock.step(), clock.mocap_count(), clock.setpoint_count()};
+        pending_end_ = EndRequest::of(clock);
     }
     progress_.notify_all();
 }
@@ -317,12 +323,20 @@ void Recorder::run_worker() {
     }
 }
 
-std::array<Recorder::Needed, 5> Recorder::needed_for(const EndRequest& request) const {
+Recorder::EndRequest Recorder::EndRequest::of(const pf::msg::LockstepClock& clock) {
+    return {clock.step(),     clock.mocap_count(),   clock.setpoint_count(),
+            clock.imu_count(), clock.command_count(), clock.status_count()};
+}
+
+// IMU samples and commands are counted by the plant rather than derived from the step, because a
+// fault (a stopped IMU, a silent controller) leaves steps without them.
+std::array<Recorder::Needed, 6> Recorder::needed_for(const EndRequest& request) const {
     return {{{truth_channel_, request.step + 1},
-             {imu_channel_, request.step + 1},
-             {command_channel_, request.step},
+             {imu_channel_, request.imu_count},
+             {command_channel_, request.command_count},
              {mocap_channel_, request.mocap_count},
-             {setpoint_channel_, request.setpoint_count}}};
+             {setpoint_channel_, request.setpoint_count},
+             {vehicle_status_channel_, request.status_count}}};
 }
 
 bool Recorder::recorded_through(const EndRequest& request) const {
@@ -413,7 +427,7 @@ void Recorder::write_summary() const {
     nlohmann::json topics = nlohmann::json::object();
     for (const auto& c : channels_) {
         if (!c->recorded) continue;
-        topics[c->topic] = {{"count", c->count.load()}, {"file", csv_file_name(c->topic)}};
+        topics[c->topic] = {{"count", c->count.load()}, {"gaps", c->gaps.load()}, {"file", csv_file_name(c->topic)}};
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
     const nlohmann::json summary = {{"topics", topics}, {"duration_wall_s", wall_s}};

@@ -41,6 +41,9 @@ struct RecorderOptions {
     // Extra sinks beside the CSV files (e.g. MCAP), one instance per recorded topic.
     std::vector<SinkFactory> extra_sinks;
     bool write_csv = true;  // false: only extra_sinks (summary.json is still written)
+    // Lockstep: reliable, transient-local, deep: nothing is lost. RealtimeRecorder: readers that
+    // match the realtime (best-effort) writers; what is lost shows as gaps in summary.json.
+    dds::QosSet qos = dds::QosSet::Lockstep;
 };
 
 // Topics the pattern selects, in kAllTopics order. Throws std::invalid_argument on a bad pattern
@@ -88,6 +91,10 @@ private:
         std::uint64_t step;
         std::uint64_t mocap_count;
         std::uint64_t setpoint_count;
+        std::uint64_t imu_count;
+        std::uint64_t command_count;
+        std::uint64_t status_count;
+        static EndRequest of(const pf::msg::LockstepClock& clock);
     };
 
     template <class PubSubType>
@@ -103,7 +110,7 @@ private:
         const Channel* channel;
         std::uint64_t want;
     };
-    std::array<Needed, 5> needed_for(const EndRequest& request) const;
+    std::array<Needed, 6> needed_for(const EndRequest& request) const;
     std::vector<std::string> end_shortfalls(const EndRequest& request) const;
     bool recorded_through(const EndRequest& request) const;
     void queue_progress(const pf::msg::LockstepClock& clock);
@@ -126,6 +133,7 @@ private:
     const Channel* command_channel_ = nullptr;
     const Channel* mocap_channel_ = nullptr;
     const Channel* setpoint_channel_ = nullptr;
+    const Channel* vehicle_status_channel_ = nullptr;
 
     // Guards the handshake state below; also what the worker sleeps on.
     mutable std::mutex progress_mutex_;

@@ -6,8 +6,8 @@
 
 namespace pf::mocap {
 
-DdsPoseSink::DdsPoseSink(dds::Participant& participant)
-    : writer_(participant.make_writer<pf::msg::MocapPosePubSubType>(dds::kMocapPose)) {}
+DdsPoseSink::DdsPoseSink(dds::Participant& participant, dds::QosSet qos)
+    : writer_(participant.make_writer<pf::msg::MocapPosePubSubType>(dds::kMocapPose, qos)) {}
 
 void DdsPoseSink::publish(const MocapSample& s) {
   if (!s.position.allFinite() || !s.orientation.coeffs().allFinite() || !s.velocity.allFinite()) {

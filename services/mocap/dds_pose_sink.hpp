@@ -10,7 +10,7 @@ namespace pf::mocap {
 // real system must never reach the controller.
 class DdsPoseSink final : public PoseSink {
  public:
-  explicit DdsPoseSink(dds::Participant& participant);
+  DdsPoseSink(dds::Participant& participant, dds::QosSet qos);
   void publish(const MocapSample& sample) override;
   uint64_t published() const override { return published_; }
   uint64_t rejected() const { return rejected_; }

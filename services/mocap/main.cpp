@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
       "  writes: pf/mocap/pose (MocapPose), pf/lockstep/ack (lockstep), pf/health",
       "pf-mocap"};
   pf::dds::add_common_options(app, common);
-  std::string clock, profile, noise;
+  std::string clock, profile, noise, fault;
   std::optional<double> rate;
   std::optional<uint64_t> seed;
   app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "Mocap frame rate [Hz]");
   app.add_option("--noise", noise, "Measurement noise: none | ideal | paper")->check(CLI::IsMember({"none", "ideal", "paper"}));
   app.add_option("--seed", seed, "Noise seed");
+  app.add_option("--fault", fault,
+                 "Lockstep fault injection (sim backend) from simulated time SECONDS: stop@S (no more poses), "
+                 "freeze@S (the same pose with new stamps), untracked@S (tracking_valid false)");
   CLI11_PARSE(app, argc, argv);
 
   return pf::dds::guarded_main("pf-mocap", [&] {
@@ -37,12 +40,15 @@ int main(int argc, char** argv) {
     if (!noise.empty()) config.sim.noise = noise == "ideal" ? "none" : noise;
     if (seed) config.sim.seed = *seed;
     if (rate) config.rate_hz = *rate;
+    if (!fault.empty()) config.fault = fault;
     const double hz = config.rate_hz > 0 ? config.rate_hz : pf::control::load_profile(config.profile).position_rate_hz;
     const auto period = pf::sim::LoopTiming::from_rates(hz, hz).attitude_period_ns;
 
     pf::dds::Participant participant(common.domain, "pf-mocap");
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-mocap");
-    pf::mocap::DdsPoseSink sink(participant);
+    pf::mocap::DdsPoseSink sink(participant, config.clock == pf::service::ClockMode::Realtime
+                                                 ? pf::dds::QosSet::Realtime
+                                                 : pf::dds::QosSet::Lockstep);
     auto backend = pf::mocap::make_backend(config, participant, common.vehicle, period);
     pf::service::CloseParticipantFirst close_first(participant);
     spdlog::info("backend {} at {} Hz, noise {}, clock {}", backend->name(), hz, config.sim.noise,

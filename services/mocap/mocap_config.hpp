@@ -18,6 +18,7 @@ struct MocapConfig {
   std::string profile = "lab";  // the mocap rate defaults to this profile's position-loop rate
   double rate_hz = 0.0;         // 0: the profile's position rate
   SimBackendConfig sim;
+  std::string fault;  // --fault stop|freeze|untracked@SECONDS (lockstep tests; sim backend)
 };
 
 MocapConfig load_mocap_config(const std::string& path);

@@ -17,10 +17,15 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
       vehicle_(vehicle),
       period_ns_(period_ns),
       model_(sim::noise_by_name(config.sim.noise), config.sim.seed),
-      dropout_rng_(sim::stream_seed(config.sim.seed, kDropoutStream)) {
-  truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(dds::kSimTruth, [this](const pf::msg::SimTruth& t) {
-    if (t.vehicle_id() == vehicle_) events_.push(t);
-  });
+      dropout_rng_(sim::stream_seed(config.sim.seed, kDropoutStream)),
+      fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
+                                          {"stop", "freeze", "untracked"})) {
+  const auto qos = config_.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep;
+  truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
+      dds::kSimTruth, [this](const pf::msg::SimTruth& t) {
+        if (t.vehicle_id() == vehicle_) events_.push(t);
+      },
+      qos);
   if (config_.clock == service::ClockMode::Lockstep) {
     clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
         dds::kLockstepClock, [this](const pf::msg::LockstepClock& c) {
@@ -61,6 +66,18 @@ void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
   out.position = m.position;
   out.orientation = m.orientation;
   out.velocity = m.velocity;
+  if (fault_.active(out.stamp_ns)) {
+    if (!fault_logged_) spdlog::warn("fault injected: poses {} from t = {:.3f} s", fault_.kind, out.stamp_ns * 1e-9);
+    fault_logged_ = true;
+    if (fault_.is("stop")) return;
+    if (fault_.is("untracked")) out.tracking_valid = false;
+    if (fault_.is("freeze")) {
+      if (!frozen_) frozen_ = out;
+      out.position = frozen_->position;
+      out.orientation = frozen_->orientation;
+      out.velocity = frozen_->velocity;
+    }
+  }
   sink.publish(out);
 }
 

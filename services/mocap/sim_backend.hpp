@@ -2,6 +2,7 @@
 // The `sim` backend: a seeded measurement model over the plant's truth topic. In lockstep it is a
 // lockstep sensor: it answers every sensing phase with how many poses it has published.
 #include <deque>
+#include <optional>
 #include <variant>
 
 #include "dds/app.hpp"
@@ -9,6 +10,7 @@
 #include "mocap/mocap_config.hpp"
 #include "sim/measurement.hpp"
 #include "support/event_queue.hpp"
+#include "support/fault.hpp"
 
 namespace pf::mocap {
 
@@ -36,6 +38,9 @@ class SimBackend final : public MocapBackend {
   std::deque<pf::msg::SimTruth> history_;  // for latency: the truth samples not yet reported
   uint64_t last_truth_step_ = UINT64_MAX;
   uint64_t frame_ = 0;
+  service::Fault fault_;
+  bool fault_logged_ = false;
+  std::optional<MocapSample> frozen_;
 };
 
 }  // namespace pf::mocap

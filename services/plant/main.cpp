@@ -12,13 +12,19 @@ int main(int argc, char** argv) {
   pf::dds::CommonOptions common;
   CLI::App app{
       "pf-plant: simulated quadrotor (AR.Drone 2 parameters, RK4, zero-order hold on commands).\n"
-      "  reads:  pf/vehicle/command (ActuatorCommand), pf/lockstep/ack, pf/health\n"
-      "  writes: pf/vehicle/imu (ImuState), pf/sim/truth (SimTruth), pf/lockstep/clock, pf/health\n"
+      "  reads:  pf/vehicle/command (ActuatorCommand), pf/vehicle/control (ARM/DISARM/KILL), pf/lockstep/ack,\n"
+      "          pf/health\n"
+      "  writes: pf/vehicle/imu (ImuState), pf/vehicle/status, pf/sim/truth (SimTruth), pf/lockstep/clock,\n"
+      "          pf/health\n"
+      "Commands pass the vehicle base's checks (finite, armed, fresh, within limits); commands stale\n"
+      "longer than safety.command_timeout_s cut the motors, longer than disarm_after_stale_s disarm.\n"
+      "The vehicle rests on the ground (z = 0) until thrust exceeds its weight.\n"
       "In lockstep mode it is the clock: a step advances only after the sensors acknowledged it and\n"
-      "the controller answered it. In realtime mode it steps on the wall clock and never waits.",
+      "the controller answered it, and it arms itself at the first ready command (lockstep.arm_at_start).\n"
+      "In realtime mode it steps on the wall clock and never waits; arm it with pf-vehicle-ctl arm.",
       "pf-plant"};
   pf::dds::add_common_options(app, common);
-  std::string clock, profile, noise, wait_for, end_ack_from;
+  std::string clock, profile, noise, wait_for, end_ack_from, fault;
   std::optional<double> duration, attitude_rate;
   std::optional<uint64_t> seed;
   app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
@@ -30,6 +36,7 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for", wait_for, "Lockstep: comma-separated nodes that must be READY before t = 0");
   app.add_option("--end-ack-from", end_ack_from, "Lockstep: comma-separated nodes that must confirm the end (e.g. logger); the run also "
                  "stays within lockstep.recorder_window_steps of their progress acks");
+  app.add_option("--fault", fault, "Lockstep fault injection: imu-stop@SECONDS (the IMU stream stops then)");
   CLI11_PARSE(app, argc, argv);
 
   return pf::dds::guarded_main("pf-plant", [&] {
@@ -40,6 +47,7 @@ int main(int argc, char** argv) {
     if (!noise.empty()) config.noise = noise;
     if (seed) config.seed = *seed;
     if (duration) config.duration_s = *duration;
+    if (!fault.empty()) config.fault = fault;
     auto split = [](const std::string& s) {
       std::vector<std::string> out;
       std::stringstream in(s);

@@ -14,7 +14,11 @@ lockstep:
   wait_for: [pf-controller, pf-mocap, pf-setpoint]
   end_ack_from: []                       # e.g. [logger]: it confirms the END once it holds everything
   recorder_window_steps: 128             # never run further ahead of end_ack_from's progress acks (0: off)
+  arm_at_start: true                     # arm at the first command the controller sends ready (deterministic)
   start_timeout_s: 60
   step_timeout_s: 20
-realtime:
-  command_timeout_s: 0.25    # older commands are treated as lost: thrust cut
+ground: {enabled: true, height_m: 0}   # the vehicle rests on z = height_m until thrust exceeds its weight
+safety:                      # the vehicle base's checks, the same for every backend (vehicle time)
+  command_timeout_s: 0.05    # a command answering an older state is refused; none accepted for this long: motors cut
+  disarm_after_stale_s: 0.5  # commands stale this long: disarmed, a new ARM is needed
+status_period_s: 0.1         # pf/vehicle/status at least this often, and on every change

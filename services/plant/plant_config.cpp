@@ -23,7 +23,8 @@ PlantConfig load_plant_config(const std::string& path) {
   if (path.empty()) return c;
   const config::Node root = config::Node::load_file(path);
   root.require_keys_within({"clock", "profile", "rates", "plant_substeps", "duration_s", "vehicle", "actuator_limits",
-                            "initial", "noise", "seed", "lockstep", "realtime"});
+                            "initial", "noise", "seed", "lockstep", "ground", "safety",
+                            "status_period_s"});
   std::string clock = service::to_string(c.clock);
   root.read_choice("clock", clock, {"lockstep", "realtime"});
   c.clock = service::parse_clock_mode(clock);
@@ -53,6 +54,19 @@ PlantConfig load_plant_config(const std::string& path) {
     a.read("max_thrust_n", c.actuator_limits.max_thrust_n, positive);
     a.read("max_torque_nm", c.actuator_limits.max_torque_nm, positive);
   }
+  if (root.has("ground")) {
+    const auto g = root.child("ground");
+    g.require_keys_within({"enabled", "height_m"});
+    g.read("enabled", c.ground.enabled);
+    g.read("height_m", c.ground.height_m, {-1000.0, 1000.0});
+  }
+  if (root.has("safety")) {
+    const auto s = root.child("safety");
+    s.require_keys_within({"command_timeout_s", "disarm_after_stale_s"});
+    s.read("command_timeout_s", c.safety.command_timeout_s, positive);
+    s.read("disarm_after_stale_s", c.safety.disarm_after_stale_s, positive);
+  }
+  root.read("status_period_s", c.status_period_s, positive);
   if (root.has("initial")) {
     const auto i = root.child("initial");
     i.require_keys_within({"position", "rpy_deg"});
@@ -68,7 +82,9 @@ PlantConfig load_plant_config(const std::string& path) {
   root.read("seed", c.seed);
   if (root.has("lockstep")) {
     const auto l = root.child("lockstep");
-    l.require_keys_within({"sensors", "wait_for", "end_ack_from", "recorder_window_steps", "start_timeout_s", "step_timeout_s"});
+    l.require_keys_within({"sensors", "wait_for", "end_ack_from", "recorder_window_steps", "start_timeout_s",
+                           "step_timeout_s", "arm_at_start"});
+    l.read("arm_at_start", c.arm_at_start);
     c.lockstep_sensors = read_names(l, "sensors", c.lockstep_sensors);
     c.wait_for = read_names(l, "wait_for", c.wait_for);
     c.end_ack_from = read_names(l, "end_ack_from", c.end_ack_from);
@@ -76,11 +92,12 @@ PlantConfig load_plant_config(const std::string& path) {
     l.read("start_timeout_s", c.start_timeout_s, positive);
     l.read("step_timeout_s", c.step_timeout_s, positive);
   }
-  if (root.has("realtime")) {
-    const auto r = root.child("realtime");
-    r.require_keys_within({"command_timeout_s"});
-    r.read("command_timeout_s", c.command_timeout_s, positive);
+  if (c.safety.disarm_after_stale_s < c.safety.command_timeout_s) {
+    root.child("safety").fail("disarm_after_stale_s must not be shorter than command_timeout_s");
   }
+  c.safety.limits_enabled = c.actuator_limits.enabled;
+  c.safety.max_thrust_n = c.actuator_limits.max_thrust_n;
+  c.safety.max_torque_nm = c.actuator_limits.max_torque_nm;
   return c;
 }
 

@@ -3,6 +3,8 @@
 #include <vector>
 
 #include "sim/loop_timing.hpp"
+#include "sim/plant.hpp"
+#include "vehicle/vehicle.hpp"
 #include "sim/measurement.hpp"
 #include "sim/quadrotor.hpp"
 #include "support/clock_mode.hpp"
@@ -17,7 +19,11 @@ struct PlantConfig {
   uint32_t plant_substeps = 1;
   double duration_s = 25.0;  // lockstep: the run ends after this; realtime: 0 = until stopped
   sim::QuadrotorParams vehicle;
-  sim::ActuatorLimits actuator_limits;
+  sim::ActuatorLimits actuator_limits;  // the motors' envelope; also the vehicle base's clamp
+  sim::GroundConfig ground;
+  // The vehicle base's command checks (common/vehicle). Its limits follow actuator_limits.
+  vehicle::SafetyConfig safety;
+  double status_period_s = 0.1;  // pf/vehicle/status at least this often (vehicle time), and on every change
   sim::RigidBodyState initial;
   std::string noise = "none";  // IMU noise: none | paper
   uint64_t seed = 1;
@@ -30,7 +36,10 @@ struct PlantConfig {
   uint64_t recorder_window_steps = 128;
   double start_timeout_s = 60.0;
   double step_timeout_s = 20.0;       // lockstep: a peer silent this long is fatal
-  double command_timeout_s = 0.25;    // realtime: older commands are replaced by zero thrust
+  // Lockstep: the plant arms its vehicle itself at the first step whose command says the
+  // controller is ready (step 0 in an unfaulted run), so flights stay deterministic.
+  bool arm_at_start = true;
+  std::string fault;  // --fault imu-stop@SECONDS (lockstep tests)
 };
 
 // Defaults, overlaid by the YAML file if given. Refuses unknown keys with file and key path.

@@ -9,39 +9,56 @@
 namespace pf::plant {
 namespace {
 constexpr auto kResendPeriod = std::chrono::milliseconds(500);
+constexpr const char* kLockstepArmer = "pf-plant (lockstep: armed at start)";
+
+vehicle::Command to_command(const pf::msg::ActuatorCommand& c) {
+  vehicle::Command cmd;
+  cmd.state_stamp_ns = c.state_stamp_ns();
+  cmd.thrust = c.thrust();
+  cmd.torque_body = service::to_eigen(c.torque_body());
+  cmd.controller_ready = c.inputs_fresh();
+  return cmd;
 }
+
+sim::PlantConfig plant_config(const PlantConfig& c, const sim::LoopTiming& timing) {
+  return {c.vehicle, c.actuator_limits, c.ground, timing.plant_substeps};
+}
+}  // namespace
 
 PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common, const sim::LoopTiming& timing)
     : config_(config),
       common_(common),
       timing_(timing),
+      fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep, {"imu-stop"})),
+      qos_(config.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep),
+      vehicle_(config.safety, plant_config(config, timing), config.initial),
+      imu_model_(sim::noise_by_name(config.noise), config.seed),
       participant_(common.domain, "pf-plant"),
       health_(participant_, common.vehicle, "pf-plant"),
-      peers_(participant_, common.vehicle),
-      state_(config.initial),
-      imu_model_(sim::noise_by_name(config.noise), config.seed) {
-  truth_writer_ = participant_.make_writer<pf::msg::SimTruthPubSubType>(dds::kSimTruth);
-  imu_writer_ = participant_.make_writer<pf::msg::ImuStatePubSubType>(dds::kImu);
+      peers_(participant_, common.vehicle) {
+  const bool lockstep = config_.clock == service::ClockMode::Lockstep;
+  arm_pending_ = lockstep && config_.arm_at_start;
+  truth_writer_ = participant_.make_writer<pf::msg::SimTruthPubSubType>(dds::kSimTruth, qos_);
+  imu_writer_ = participant_.make_writer<pf::msg::ImuStatePubSubType>(dds::kImu, qos_);
+  status_writer_ = participant_.make_writer<pf::msg::VehicleStatusPubSubType>(dds::kVehicleStatus, qos_);
   clock_writer_ = participant_.make_writer<pf::msg::LockstepClockPubSubType>(dds::kLockstepClock);
+  auto on_command = [this, lockstep](const pf::msg::ActuatorCommand& c) {
+    if (c.vehicle_id() != common_.vehicle) return;
+    if (!lockstep) {
+      // Realtime: straight into the vehicle's checks, on the vehicle clock of the step in flight.
+      vehicle_.submit(to_command(c), vehicle_now_ns_.load());
+      return;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      latest_command_ = to_command(c);
+    }
+    cv_.notify_all();
+  };
   command_reader_ = participant_.make_reader<pf::msg::ActuatorCommandPubSubType>(
-      dds::kCommand, [this](const pf::msg::ActuatorCommand& c) {
-        if (c.vehicle_id() != common_.vehicle) return;
-        Command cmd;
-        cmd.state_stamp_ns = c.state_stamp_ns();
-        cmd.received_mono_ns = service::monotonic_ns();
-        cmd.input.thrust = c.thrust();
-        cmd.input.torque_body = service::to_eigen(c.torque_body());
-        if (!std::isfinite(cmd.input.thrust) || !cmd.input.torque_body.allFinite()) {
-          spdlog::warn("dropped a non-finite command (state stamp {} ns)", c.state_stamp_ns());
-          return;
-        }
-        {
-          std::lock_guard lock(mutex_);
-          latest_command_ = cmd;
-          ++commands_received_;
-        }
-        cv_.notify_all();
-      });
+      dds::kCommand, on_command, qos_, [this] { vehicle_.deadline_missed(vehicle_now_ns_.load()); });
+  control_reader_ = participant_.make_reader<pf::msg::VehicleControlPubSubType>(
+      dds::kVehicleControl, [this](const pf::msg::VehicleControl& c) { on_control(c); });
   ack_reader_ = participant_.make_reader<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck, [this](const pf::msg::LockstepAck& a) {
     if (a.vehicle_id() != common_.vehicle) return;
     {
@@ -54,35 +71,86 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
   clock_msg_.vehicle_id(common.vehicle);
 }
 
-void PlantNode::publish_state(uint64_t step, const sim::ActuatorInput& applied) {
+void PlantNode::on_control(const pf::msg::VehicleControl& c) {
+  if (c.vehicle_id() != common_.vehicle) return;
+  if (c.action() > pf::msg::CONTROL_KILL) {
+    spdlog::warn("ignored a vehicle control with unknown action {} from '{}'", c.action(), c.sender().to_string());
+    return;
+  }
+  const auto action = static_cast<vehicle::ControlAction>(c.action());
+  const auto result = vehicle_.control(action, c.sender().to_string(), vehicle_now_ns_.load());
+  if (!result.accepted) spdlog::warn("{} from '{}' refused: {}", vehicle::to_string(action), c.sender().to_string(), result.reason);
+}
+
+void PlantNode::publish_state(uint64_t step) {
   const uint64_t stamp = timing_.stamp_ns(step);
+  const sim::RigidBodyState& state = vehicle_.plant().state();
+  const sim::ActuatorInput& applied = vehicle_.plant().applied();
   pf::msg::SimTruth truth;
   truth.vehicle_id(common_.vehicle);
   truth.stamp_ns(stamp);
   truth.step(step);
-  truth.position(service::to_array(state_.position));
-  truth.velocity(service::to_array(state_.velocity));
-  truth.orientation(service::to_array(state_.orientation));
-  truth.omega_body(service::to_array(state_.omega_body));
+  truth.position(service::to_array(state.position));
+  truth.velocity(service::to_array(state.velocity));
+  truth.orientation(service::to_array(state.orientation));
+  truth.omega_body(service::to_array(state.omega_body));
   truth.thrust(applied.thrust);
   truth.torque_body(service::to_array(applied.torque_body));
   truth_writer_.write(truth);
 
-  const sim::ImuMeasurement m = imu_model_.measure(state_);
-  pf::msg::ImuState imu;
-  imu.vehicle_id(common_.vehicle);
-  imu.stamp_ns(stamp);
-  imu.seq(step);
-  imu.orientation(service::to_array(m.orientation));
-  imu.omega_body(service::to_array(m.omega_body));
-  imu.accel_body(service::to_array(sim::specific_force_body(applied, config_.vehicle)));
-  imu_writer_.write(imu);
+  if (fault_.active(stamp)) {
+    if (!imu_fault_logged_) spdlog::warn("fault injected: IMU stream stopped at t = {:.3f} s", timing_.time_s(step));
+    imu_fault_logged_ = true;
+  } else {
+    const sim::ImuMeasurement m = imu_model_.measure(state);
+    pf::msg::ImuState imu;
+    imu.vehicle_id(common_.vehicle);
+    imu.stamp_ns(stamp);
+    imu.seq(step);
+    imu.orientation(service::to_array(m.orientation));
+    imu.omega_body(service::to_array(m.omega_body));
+    imu.accel_body(service::to_array(sim::specific_force_body(applied, config_.vehicle)));
+    if (imu_writer_.write(imu)) ++imu_published_;
+  }
+  publish_status(stamp, false);
+}
+
+void PlantNode::publish_status(uint64_t now_ns, bool force) {
+  const vehicle::VehicleStatus s = vehicle_.status(now_ns);
+  const uint64_t period_ns = static_cast<uint64_t>(config_.status_period_s * 1e9);
+  const bool due = force || s.version != last_status_version_ || now_ns >= last_status_ns_ + period_ns;
+  if (!due) return;
+  last_status_version_ = s.version;
+  last_status_ns_ = now_ns;
+  pf::msg::VehicleStatus m;
+  m.vehicle_id(common_.vehicle);
+  m.stamp_ns(now_ns);
+  m.arming(static_cast<uint8_t>(s.arming));
+  m.motors_on(s.motors_on);
+  m.command_fresh(s.command_fresh);
+  m.armable(s.armable);
+  m.commands_accepted(s.commands_accepted);
+  m.commands_refused(s.commands_refused);
+  m.commands_clamped(s.commands_clamped);
+  m.deadline_misses(s.deadline_misses);
+  m.stale_cuts(s.stale_cuts);
+  m.last_control_sender(s.last_control_sender.substr(0, 64));
+  m.reason(s.reason.substr(0, 160));
+  if (status_writer_.write(m)) ++statuses_published_;
+  if (s.arming != last_arming_) {
+    last_arming_ = s.arming;
+    health_.set(s.arming == vehicle::Arming::Armed ? pf::msg::HEALTH_READY : pf::msg::HEALTH_DEGRADED,
+                std::string("vehicle ") + vehicle::to_string(s.arming) + ": " + s.reason);
+  }
 }
 
 void PlantNode::publish_clock(uint64_t step, uint8_t phase) {
   clock_msg_.step(step);
   clock_msg_.stamp_ns(timing_.stamp_ns(step));
   clock_msg_.phase(phase);
+  clock_msg_.imu_count(imu_published_);
+  clock_msg_.command_count(commands_for_steps_);
+  clock_msg_.status_count(statuses_published_);
   {
     std::lock_guard lock(mutex_);
     clock_msg_.mocap_count(acks_.count(service::kMocapPeer) ? acks_[service::kMocapPeer].second : 0);
@@ -122,16 +190,38 @@ bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nod
   return wait_answered([&] { return silent().empty(); }, silent, resend_clock);
 }
 
-std::optional<sim::ActuatorInput> PlantNode::wait_for_command(uint64_t step) {
+PlantNode::ControllerAnswer PlantNode::wait_for_controller(uint64_t step, vehicle::Command* command) {
   const uint64_t stamp = timing_.stamp_ns(step);
-  auto answered = [&] { return latest_command_ && latest_command_->state_stamp_ns == stamp; };
-  if (!wait_answered(answered, [] { return std::string("the controller"); })) return std::nullopt;
+  auto has_command = [&] { return latest_command_ && latest_command_->state_stamp_ns == stamp; };
+  auto acked = [&] {
+    auto it = acks_.find(service::kControllerPeer);
+    return it != acks_.end() && it->second.first >= step;
+  };
+  if (!wait_answered([&] { return has_command() || acked(); }, [] { return std::string("the controller"); })) {
+    return ControllerAnswer::Stopped;
+  }
   std::lock_guard lock(mutex_);
-  return latest_command_->input;
+  if (!has_command()) return ControllerAnswer::NoCommand;
+  *command = *latest_command_;
+  return ControllerAnswer::Command;
+}
+
+void PlantNode::step_vehicle(uint64_t k) {
+  const uint64_t now = timing_.stamp_ns(k);
+  vehicle_.tick(now);
+  const sim::StepReport report = vehicle_.step(timing_.attitude_period_s());
+  if (vehicle_.plant().diverged()) {
+    throw std::runtime_error("the simulated vehicle diverged at t = " + std::to_string(timing_.time_s(k + 1)) +
+                             " s: " + vehicle_.plant().divergence_reason());
+  }
+  if (report.touched_down) {
+    spdlog::info("touchdown at t = {:.3f} s, {:.3f} m/s", timing_.time_s(k + 1), report.touchdown_speed_mps);
+  }
+  if (report.lifted_off) spdlog::info("lift-off at t = {:.3f} s", timing_.time_s(k + 1));
 }
 
 int PlantNode::run() {
-  health_.set(pf::msg::HEALTH_READY, std::string("clock ") + service::to_string(config_.clock));
+  health_.set(pf::msg::HEALTH_READY, std::string("clock ") + service::to_string(config_.clock) + "; vehicle disarmed");
   return config_.clock == service::ClockMode::Lockstep ? run_lockstep() : run_realtime();
 }
 
@@ -147,8 +237,6 @@ int PlantNode::run_lockstep() {
   const uint64_t steps = timing_.steps_for(config_.duration_s);
   spdlog::info("lockstep: {} steps of {} ns ({} s simulated)", steps, timing_.attitude_period_ns, config_.duration_s);
   const auto wall_start = std::chrono::steady_clock::now();
-  sim::ActuatorInput applied;
-  const double dt = timing_.plant_dt_s();
   uint64_t last_report = 0;
   const uint64_t window = config_.end_ack_from.empty() ? 0 : config_.recorder_window_steps;
   for (uint64_t k = 0; k < steps; ++k) {
@@ -160,28 +248,39 @@ int PlantNode::run_lockstep() {
         !wait_for_acks(k - window, config_.end_ack_from, false)) {
       return 0;
     }
-    publish_state(k, applied);
+    const uint64_t stamp = timing_.stamp_ns(k);
+    vehicle_now_ns_.store(stamp);
+    publish_state(k);
     publish_clock(k, pf::msg::PHASE_SENSE);
     if (!wait_for_acks(k, config_.lockstep_sensors)) return 0;
     publish_clock(k, pf::msg::PHASE_CONTROL);
-    const auto command = wait_for_command(k);
-    if (!command) return 0;
-    applied = sim::saturate(*command, config_.actuator_limits);
-    for (uint32_t s = 0; s < timing_.plant_substeps; ++s) state_ = sim::rk4_step(state_, applied, config_.vehicle, dt);
-    if (const std::string why = sim::divergence_reason(state_); !why.empty()) {
-      throw std::runtime_error("the simulated vehicle diverged at t = " + std::to_string(timing_.time_s(k + 1)) + " s: " + why);
+    vehicle::Command command;
+    const ControllerAnswer answer = wait_for_controller(k, &command);
+    if (answer == ControllerAnswer::Stopped) return 0;
+    if (answer == ControllerAnswer::Command) {
+      ++commands_for_steps_;
+      // The first command the controller sends ready arms the vehicle and is applied at once.
+      if (vehicle_.submit(command, stamp) == vehicle::Verdict::NotArmed && arm_pending_ &&
+          vehicle_.control(vehicle::ControlAction::Arm, kLockstepArmer, stamp).accepted) {
+        arm_pending_ = false;
+        vehicle_.submit(command, stamp);
+      }
     }
+    step_vehicle(k);
     const uint64_t second = timing_.stamp_ns(k + 1) / 5'000'000'000ull;
     if (second != last_report) {
       last_report = second;
       spdlog::info("t = {:.0f} s simulated", timing_.time_s(k + 1));
     }
   }
-  publish_state(steps, applied);
+  vehicle_now_ns_.store(timing_.stamp_ns(steps));
+  publish_state(steps);
   publish_clock(steps, pf::msg::PHASE_END);
   if (!config_.end_ack_from.empty() && !wait_for_acks(steps, config_.end_ack_from)) return 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  spdlog::info("lockstep run finished: {} steps, {:.3f} s wall ({:.1f}x real time)", steps, wall, config_.duration_s / wall);
+  const auto& plant = vehicle_.plant();
+  spdlog::info("lockstep run finished: {} steps, {:.3f} s wall ({:.1f}x real time); {} touchdown(s), hardest {:.3f} m/s",
+               steps, wall, config_.duration_s / wall, plant.touchdowns(), plant.max_touchdown_speed_mps());
   health_.set(pf::msg::HEALTH_STOPPING, "run finished");
   return 0;
 }
@@ -189,33 +288,14 @@ int PlantNode::run_lockstep() {
 int PlantNode::run_realtime() {
   const uint64_t steps = config_.duration_s > 0.0 ? timing_.steps_for(config_.duration_s) : UINT64_MAX;
   const auto period = std::chrono::nanoseconds(timing_.attitude_period_ns);
-  const double dt = timing_.plant_dt_s();
-  const uint64_t command_timeout_ns = static_cast<uint64_t>(config_.command_timeout_s * 1e9);
   auto next = std::chrono::steady_clock::now();
-  sim::ActuatorInput applied;
-  bool flying = false, stale_warned = false;
   uint64_t overruns = 0;
-  spdlog::info("realtime: stepping at {} Hz; the vehicle rests until the first command", 1e9 / timing_.attitude_period_ns);
+  spdlog::info("realtime: stepping at {} Hz; the vehicle rests on the ground until it is armed and commanded",
+               1e9 / timing_.attitude_period_ns);
   for (uint64_t k = 0; k < steps && !dds::StopSignal::requested(); ++k) {
-    publish_state(k, applied);
-    std::optional<Command> command;
-    {
-      std::lock_guard lock(mutex_);
-      command = latest_command_;
-    }
-    if (command) {
-      flying = true;
-      const bool stale = service::monotonic_ns() - command->received_mono_ns > command_timeout_ns;
-      if (stale && !stale_warned) spdlog::warn("commands stale for more than {} s: thrust cut", config_.command_timeout_s);
-      stale_warned = stale;
-      applied = stale ? sim::ActuatorInput{} : sim::saturate(command->input, config_.actuator_limits);
-    }
-    if (flying) {
-      for (uint32_t s = 0; s < timing_.plant_substeps; ++s) state_ = sim::rk4_step(state_, applied, config_.vehicle, dt);
-      if (const std::string why = sim::divergence_reason(state_); !why.empty()) {
-        throw std::runtime_error("the simulated vehicle diverged at t = " + std::to_string(timing_.time_s(k + 1)) + " s: " + why);
-      }
-    }
+    vehicle_now_ns_.store(timing_.stamp_ns(k));
+    publish_state(k);
+    step_vehicle(k);
     next += period;
     const auto now = std::chrono::steady_clock::now();
     if (now > next + 10 * period) {
@@ -224,6 +304,8 @@ int PlantNode::run_realtime() {
     }
     if (dds::StopSignal::wait_for(next - std::chrono::steady_clock::now())) break;
   }
+  const auto& plant = vehicle_.plant();
+  spdlog::info("realtime run finished: {} touchdown(s), hardest {:.3f} m/s", plant.touchdowns(), plant.max_touchdown_speed_mps());
   health_.set(pf::msg::HEALTH_STOPPING, "run finished");
   return 0;
 }

@@ -1,6 +1,8 @@
 #pragma once
-// pf-plant's DDS shell: publishes what a drone bridge would (IMU) plus the truth, applies the
-// latest command, and in lockstep mode is the clock of the whole stack.
+// pf-plant's DDS shell around the simulator backend of the vehicle interface (sim::SimVehicle):
+// commands and ARM/DISARM/KILL go through the vehicle base's checks, the plant publishes what a
+// drone bridge would (IMU, vehicle status) plus the truth, and in lockstep it is the clock.
+#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <map>
@@ -9,6 +11,8 @@
 
 #include "dds/app.hpp"
 #include "plant/plant_config.hpp"
+#include "sim/sim_vehicle.hpp"
+#include "support/fault.hpp"
 #include "support/peer_tracker.hpp"
 
 namespace pf::plant {
@@ -21,45 +25,61 @@ class PlantNode {
   int run();
 
  private:
-  struct Command {
-    uint64_t state_stamp_ns = 0;
-    uint64_t received_mono_ns = 0;
-    sim::ActuatorInput input;
-  };
+  enum class ControllerAnswer { Command, NoCommand, Stopped };
 
   int run_lockstep();
   int run_realtime();
-  void publish_state(uint64_t step, const sim::ActuatorInput& applied);
+  void publish_state(uint64_t step);
+  void publish_status(uint64_t now_ns, bool force);
   void publish_clock(uint64_t step, uint8_t phase);
+  // One step of the vehicle over its period: staleness timer, physics, divergence, touchdowns.
+  void step_vehicle(uint64_t step);
+  void on_control(const pf::msg::VehicleControl& control);
   // Lockstep waits: re-send the current clock sample while waiting, so a peer that matched late
   // (or a lost sample) cannot stall the run; give up after step_timeout_s.
   // `answered` and `who` run with mutex_ held.
   bool wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who,
                      bool resend_clock = true);
   bool wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock = true);
-  std::optional<sim::ActuatorInput> wait_for_command(uint64_t step);
+  // The controller answers each CONTROL phase with the command of that step, or (when it has
+  // none, e.g. its IMU input is gone) with an ack.
+  ControllerAnswer wait_for_controller(uint64_t step, vehicle::Command* command);
 
   PlantConfig config_;
   dds::CommonOptions common_;
   sim::LoopTiming timing_;
+  service::Fault fault_;
+  dds::QosSet qos_;
+  sim::SimVehicle vehicle_;
+  sim::ImuMeasurementModel imu_model_;
   dds::Participant participant_;
   dds::HealthPublisher health_;
   service::PeerTracker peers_;
   dds::Writer<pf::msg::SimTruth> truth_writer_;
   dds::Writer<pf::msg::ImuState> imu_writer_;
+  dds::Writer<pf::msg::VehicleStatus> status_writer_;
   dds::Writer<pf::msg::LockstepClock> clock_writer_;
   dds::Reader<pf::msg::ActuatorCommand> command_reader_;
   dds::Reader<pf::msg::LockstepAck> ack_reader_;
+  dds::Reader<pf::msg::VehicleControl> control_reader_;
 
-  sim::RigidBodyState state_;
-  sim::ImuMeasurementModel imu_model_;
   pf::msg::LockstepClock clock_msg_;
+  // The vehicle clock as DDS callbacks see it: the stamp of the step being flown.
+  std::atomic<uint64_t> vehicle_now_ns_{0};
 
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::optional<Command> latest_command_;
+  std::optional<vehicle::Command> latest_command_;  // lockstep: handed to the vehicle by the loop
   std::map<std::string, std::pair<uint64_t, uint64_t>> acks_;  // node -> (step, published_count)
-  uint64_t commands_received_ = 0;
+
+  uint64_t imu_published_ = 0;
+  uint64_t commands_for_steps_ = 0;  // lockstep: commands received for earlier steps
+  uint64_t statuses_published_ = 0;
+  uint64_t last_status_version_ = UINT64_MAX;
+  uint64_t last_status_ns_ = 0;
+  vehicle::Arming last_arming_ = vehicle::Arming::Disarmed;
+  bool arm_pending_ = false;
+  bool imu_fault_logged_ = false;
 };
 
 }  // namespace pf::plant

@@ -43,9 +43,10 @@ int main(int argc, char** argv) {
       "file, the key and the reason.",
       "pf-setpoint"};
   pf::dds::add_common_options(app, common);
-  std::string clock, mission;
+  std::string clock, mission, fault;
   app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
   app.add_option("--mission", mission, "Mission: square or a YAML file");
+  app.add_option("--fault", fault, "Lockstep fault injection: stop@SECONDS (no set-point from then on)");
   CLI11_PARSE(app, argc, argv);
 
   return pf::dds::guarded_main("pf-setpoint", [&] {
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     FileConfig config = load(common.config_path);
     if (!clock.empty()) config.node.clock = pf::service::parse_clock_mode(clock);
     if (!mission.empty()) config.mission = mission;
+    config.node.fault = fault;
     // Parse the mission before touching DDS: a bad file is refused before anything flies.
     pf::setpoint::MissionSource source(pf::mission::load_mission(config.mission));
     pf::dds::Participant participant(common.domain, "pf-setpoint");

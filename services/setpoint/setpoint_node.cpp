@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <optional>
+
 #include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
 
@@ -9,8 +11,9 @@ namespace pf::setpoint {
 
 SetpointNode::SetpointNode(dds::Participant& participant, uint32_t vehicle, SetpointSource& source,
                            SetpointNodeConfig config)
-    : vehicle_(vehicle), source_(source), config_(config) {
-  writer_ = participant.make_writer<pf::msg::SetpointPubSubType>(dds::kSetpoint);
+    : vehicle_(vehicle), source_(source), config_(config), fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep, {"stop"})) {
+  writer_ = participant.make_writer<pf::msg::SetpointPubSubType>(
+      dds::kSetpoint, config_.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep);
   if (config_.clock == service::ClockMode::Lockstep) {
     ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
     clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
@@ -21,6 +24,11 @@ SetpointNode::SetpointNode(dds::Participant& participant, uint32_t vehicle, Setp
 }
 
 void SetpointNode::publish(const control::Reference& r, uint64_t stamp_ns) {
+  if (fault_.active(stamp_ns)) {
+    if (!fault_logged_) spdlog::warn("fault injected: set-points stopped at t = {:.3f} s", stamp_ns * 1e-9);
+    fault_logged_ = true;
+    return;
+  }
   pf::msg::Setpoint m;
   m.vehicle_id(vehicle_);
   m.stamp_ns(stamp_ns);
@@ -36,6 +44,8 @@ int SetpointNode::run() { return config_.clock == service::ClockMode::Lockstep ?
 
 int SetpointNode::run_lockstep() {
   uint64_t acked_step = UINT64_MAX;
+  const uint64_t republish_ns = static_cast<uint64_t>(config_.republish_period_s * 1e9);
+  std::optional<uint64_t> last_sent;
   while (!dds::StopSignal::requested()) {
     auto clock = clocks_.pop(std::chrono::milliseconds(200));
     if (!clock) continue;
@@ -45,7 +55,14 @@ int SetpointNode::run_lockstep() {
     }
     if (clock->phase() != pf::msg::PHASE_SENSE) continue;
     if (clock->step() != acked_step) {
-      if (auto changed = source_.poll(clock->stamp_ns())) publish(*changed, clock->stamp_ns());
+      const uint64_t now = clock->stamp_ns();
+      if (auto changed = source_.poll(now)) {
+        publish(*changed, now);
+        last_sent = now;
+      } else if (republish_ns > 0 && last_sent && now - *last_sent >= republish_ns) {
+        publish(source_.current(), now);
+        last_sent = now;
+      }
       acked_step = clock->step();
     }
     service::send_ack(ack_writer_, vehicle_, service::kSetpointPeer, acked_step, published_);

@@ -5,13 +5,17 @@
 #include "setpoint/setpoint_source.hpp"
 #include "support/clock_mode.hpp"
 #include "support/event_queue.hpp"
+#include "support/fault.hpp"
 
 namespace pf::setpoint {
 
 struct SetpointNodeConfig {
   service::ClockMode clock = service::ClockMode::Lockstep;
-  double republish_period_s = 1.0;  // realtime: re-send the current set-point this often
+  // Re-send the current set-point this often (simulated time in lockstep), so the controller can
+  // tell a silent publisher from a mission that holds still.
+  double republish_period_s = 1.0;
   double rate_hz = 50.0;            // realtime: how often the source is polled
+  std::string fault;                // --fault stop@SECONDS (lockstep tests): no set-point from then on
 };
 
 class SetpointNode {
@@ -32,6 +36,8 @@ class SetpointNode {
   dds::Reader<pf::msg::LockstepClock> clock_reader_;
   service::EventQueue<pf::msg::LockstepClock> clocks_;
   uint64_t published_ = 0;
+  service::Fault fault_;
+  bool fault_logged_ = false;
 };
 
 }  // namespace pf::setpoint

@@ -1,5 +1,5 @@
 # What the service shells share beyond pf_app: message <-> Eigen conversion, the event queue that
 # moves DDS callbacks onto the service's own thread, and the lockstep vocabulary.
-add_library(pf_service_support STATIC msg_convert.cpp clock_mode.cpp peer_tracker.cpp)
+add_library(pf_service_support STATIC msg_convert.cpp clock_mode.cpp peer_tracker.cpp fault.cpp)
 target_include_directories(pf_service_support PUBLIC ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(pf_service_support PUBLIC pf_app pf_sim pf_config PRIVATE pf_warnings)

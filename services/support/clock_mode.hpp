@@ -14,5 +14,7 @@ const char* to_string(ClockMode mode);
 // Lockstep peer names, as they appear in LockstepAck.node and in the plant's wait list.
 inline constexpr const char* kMocapPeer = "mocap";
 inline constexpr const char* kSetpointPeer = "setpoint";
+// The controller acks a CONTROL phase it has no command for (its IMU input is gone).
+inline constexpr const char* kControllerPeer = "controller";
 
 }  // namespace pf::service

@@ -6,6 +6,7 @@ add_executable(pf_dds_tests
   idl_test.cpp
   locators_test.cpp
   profiles_test.cpp
+  realtime_qos_test.cpp
   pubsub_test.cpp
   spdp_capture_test.cpp
   stop_signal_test.cpp

@@ -31,6 +31,7 @@ const std::map<std::string, ExpectedQos> kExpected{
     {kSimTruth, {true, true, 4096}},        {kSetpoint, {true, true, 16}},
     {kJoystickRaw, {false, false, 1}},    {kHealth, {true, true, 1}},
     {kLockstepClock, {true, true, 1024}}, {kLockstepAck, {true, true, 1024}},
+    {kVehicleControl, {true, false, 16}}, {kVehicleStatus, {true, true, 4096}},
 };
 
 void check_participant_profile(const char* profile, bool expect_shm) {

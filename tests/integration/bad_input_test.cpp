@@ -70,13 +70,18 @@ TEST(BadInput, NanSetpointAtRunTimeIsDroppedCountedAndTheLastValidOneKept) {
     std::mutex m;
     std::condition_variable cv;
     std::vector<pf::msg::ControllerStatus> statuses;
-    auto status_reader = p.make_reader<pf::msg::ControllerStatusPubSubType>(pf::dds::kControllerStatus, [&](const auto& s) {
-      std::lock_guard lock(m);
-      statuses.push_back(s);
-      cv.notify_all();
-    });
-    auto setpoints = p.make_writer<pf::msg::SetpointPubSubType>(pf::dds::kSetpoint);
-    auto poses = p.make_writer<pf::msg::MocapPosePubSubType>(pf::dds::kMocapPose);
+    // The controller runs in realtime: its endpoints take the realtime QoS, and so must ours.
+    constexpr auto kQos = pf::dds::QosSet::Realtime;
+    auto status_reader = p.make_reader<pf::msg::ControllerStatusPubSubType>(
+        pf::dds::kControllerStatus,
+        [&](const auto& s) {
+          std::lock_guard lock(m);
+          statuses.push_back(s);
+          cv.notify_all();
+        },
+        kQos);
+    auto setpoints = p.make_writer<pf::msg::SetpointPubSubType>(pf::dds::kSetpoint, kQos);
+    auto poses = p.make_writer<pf::msg::MocapPosePubSubType>(pf::dds::kMocapPose, kQos);
     ASSERT_TRUE(setpoints.wait_for_matched(1, std::chrono::seconds(30)));
     ASSERT_TRUE(poses.wait_for_matched(1, std::chrono::seconds(30)));
     ASSERT_TRUE(status_reader.wait_for_matched(1, std::chrono::seconds(30)));

@@ -34,19 +34,19 @@ TEST(CsvFormat, HeadersFollowIdlOrderAndAxisNaming) {
     EXPECT_EQ(join(csv_columns<pf::msg::Setpoint>()),
               "vehicle_id,stamp_ns,seq,position_x,position_y,position_z,velocity_x,velocity_y,velocity_z,yaw");
     EXPECT_EQ(join(csv_columns<pf::msg::ActuatorCommand>()),
-              "vehicle_id,stamp_ns,state_stamp_ns,seq,thrust,torque_body_x,torque_body_y,torque_body_z");
+              "vehicle_id,stamp_ns,state_stamp_ns,seq,thrust,torque_body_x,torque_body_y,torque_body_z,controller_mode,inputs_fresh");
     EXPECT_EQ(join(csv_columns<pf::msg::ControllerStatus>()),
               "vehicle_id,stamp_ns,mode,force_world_x,force_world_y,force_world_z,q_desired_w,q_desired_x,"
               "q_desired_y,q_desired_z,omega_desired_x,omega_desired_y,omega_desired_z,thrust,"
               "position_error_x,position_error_y,position_error_z,velocity_error_x,velocity_error_y,"
-              "velocity_error_z,attitude_error_x,attitude_error_y,attitude_error_z,setpoints_rejected");
+              "velocity_error_z,attitude_error_x,attitude_error_y,attitude_error_z,setpoints_rejected,inputs_fresh,mode_reason");
     EXPECT_EQ(join(csv_columns<pf::msg::ImuState>()),
               "vehicle_id,stamp_ns,seq,orientation_w,orientation_x,orientation_y,orientation_z,"
               "omega_body_x,omega_body_y,omega_body_z,accel_body_x,accel_body_y,accel_body_z");
     EXPECT_EQ(join(csv_columns<pf::msg::JoystickRaw>()), "vehicle_id,stamp_ns,device,axes,buttons");
     EXPECT_EQ(join(csv_columns<pf::msg::NodeHealth>()), "vehicle_id,node,stamp_ns,state,pid,detail");
     EXPECT_EQ(join(csv_columns<pf::msg::LockstepClock>()),
-              "vehicle_id,step,stamp_ns,phase,mocap_count,setpoint_count");
+              "vehicle_id,step,stamp_ns,phase,mocap_count,setpoint_count,imu_count,command_count,status_count");
     EXPECT_EQ(join(csv_columns<pf::msg::LockstepAck>()), "vehicle_id,node,step,published_count");
 }
 
@@ -118,7 +118,8 @@ TEST(CsvFormat, FileNameReplacesSlashes) {
 TEST(TopicSelection, RegexSelectsInContractOrderAndRejectsBadPatterns) {
     EXPECT_EQ(select_topics("").size(), std::size(dds::kAllTopics));
     EXPECT_EQ(select_topics("^pf/(sim|vehicle)/"),
-              (std::vector<std::string>{"pf/vehicle/imu", "pf/vehicle/command", "pf/sim/truth"}));
+              (std::vector<std::string>{"pf/vehicle/imu", "pf/vehicle/command", "pf/sim/truth", "pf/vehicle/control",
+                                        "pf/vehicle/status"}));
     EXPECT_EQ(select_topics("lockstep"), (std::vector<std::string>{"pf/lockstep/clock", "pf/lockstep/ack"}));
     EXPECT_THROW(select_topics("(unclosed"), std::invalid_argument);
     EXPECT_THROW(select_topics("^nothing$"), std::invalid_argument);

@@ -203,6 +203,9 @@ pf::msg::LockstepClock make_end(std::uint32_t vehicle, std::uint64_t step, std::
     m.phase(pf::msg::PHASE_END);
     m.mocap_count(mocap);
     m.setpoint_count(setpoint);
+    // What an unfaulted plant counts at this step: an IMU sample per step, a command per earlier step.
+    m.imu_count(step + 1);
+    m.command_count(step);
     return m;
 }
 
@@ -502,7 +505,7 @@ TEST(Recorder, GuardTimeoutAcksWithWhatArrivedAndIgnoresOtherVehicles) {
 TEST(Recorder, TopicFilterLimitsFilesAndReadinessWaitsForWriters) {
     TempDir dir("filter");
     RecorderOptions options = test_options(153, dir.path());
-    options.topic_regex = "^pf/(sim|vehicle)/";
+    options.topic_regex = "^pf/(sim|vehicle/(imu|command))";
     options.ready_topics = {dds::kSimTruth};
     Recorder recorder(options);
     EXPECT_EQ(recorder.recorded_topics(),

@@ -6,6 +6,8 @@ add_executable(pf_core_tests
   closed_loop_test.cpp
   config_test.cpp
   mission_test.cpp
-  controller_core_test.cpp)
-target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core GTest::gtest_main pf_warnings)
+  controller_core_test.cpp
+  plant_test.cpp
+  vehicle_test.cpp)
+target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core pf_vehicle GTest::gtest_main pf_warnings)
 gtest_discover_tests(pf_core_tests PROPERTIES LABELS unit)

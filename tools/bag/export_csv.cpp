@@ -71,6 +71,8 @@ std::unique_ptr<ChannelExporter> make_exporter(const std::string& type, const st
     if (type == "pf::msg::NodeHealth") return std::make_unique<TypedExporter<NodeHealthPubSubType>>(topic, dir);
     if (type == "pf::msg::LockstepClock") return std::make_unique<TypedExporter<LockstepClockPubSubType>>(topic, dir);
     if (type == "pf::msg::LockstepAck") return std::make_unique<TypedExporter<LockstepAckPubSubType>>(topic, dir);
+    if (type == "pf::msg::VehicleControl") return std::make_unique<TypedExporter<VehicleControlPubSubType>>(topic, dir);
+    if (type == "pf::msg::VehicleStatus") return std::make_unique<TypedExporter<VehicleStatusPubSubType>>(topic, dir);
     return nullptr;
 }
 

@@ -189,7 +189,7 @@ std::uint64_t play_lockstep_controller(const PlayOptions& options) {
     for (const auto& column : codec.csv_columns()) text += (text.empty() ? "" : ",") + column;
     text += '\n';
 
-    std::size_t poses_sent = 0, setpoints_sent = 0, imu_next = 0;
+    std::size_t poses_sent = 0, setpoints_sent = 0, imu_next = 0, imus_sent = 0;
     std::uint64_t answered = 0;
     const auto step_timeout = std::chrono::duration<double>(options.step_timeout_s);
     const std::uint32_t vehicle = options.vehicle.value_or(1);
@@ -213,6 +213,7 @@ std::uint64_t play_lockstep_controller(const PlayOptions& options) {
                                      std::to_string(step.stamp_ns) + " ns for step " + std::to_string(step.step));
         }
         send(imu_writer, rec.imus[imu_next++]);
+        ++imus_sent;
 
         pf::msg::LockstepClock clock;
         clock.vehicle_id(vehicle);
@@ -221,6 +222,7 @@ std::uint64_t play_lockstep_controller(const PlayOptions& options) {
         clock.phase(pf::msg::PHASE_CONTROL);
         clock.mocap_count(poses_sent);
         clock.setpoint_count(setpoints_sent);
+        clock.imu_count(imus_sent);  // the controller waits for exactly this many IMU samples
         clock_writer.write(clock);
         const auto give_up = std::chrono::steady_clock::now() + step_timeout;
         std::optional<pf::msg::ActuatorCommand> command;
