@@ -52,10 +52,13 @@ ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle, 
                f.pose_timeout_s, f.imu_timeout_s, f.setpoint_timeout_s, f.descent_speed_mps);
 }
 
-void ControllerNode::on_mode_change() {
+void ControllerNode::on_mode_change(uint64_t now_ns) {
   const Mode mode = core_.mode();
   const std::string& reason = core_.mode_reason();
   if (mode == last_mode_ && reason == last_reason_) return;
+  // Recorded at the moment it happens (simulated time in lockstep, the vehicle's IMU clock in
+  // realtime), so a fault's detection time can be read off the recording.
+  publish_status(lockstep_ ? now_ns : last_imu_stamp_ns_, now_ns);
   // Once per change: a flapping input must not flood the log.
   if (mode == Mode::Failsafe) {
     spdlog::warn("mode {}: {}", mode_name(mode), reason);
@@ -69,7 +72,7 @@ void ControllerNode::on_mode_change() {
 }
 
 void ControllerNode::check(uint64_t now_ns) {
-  if (core_.check(now_ns)) on_mode_change();
+  if (core_.check(now_ns)) on_mode_change(now_ns);
 }
 
 void ControllerNode::handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns) {
@@ -85,7 +88,7 @@ void ControllerNode::handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns
                    s.seq(), n, core_.reference().position.x(), core_.reference().position.y(), core_.reference().position.z());
     }
   }
-  on_mode_change();
+  on_mode_change(now_ns);
 }
 
 void ControllerNode::publish_status(uint64_t stamp_ns, uint64_t now_ns) {
@@ -110,13 +113,14 @@ void ControllerNode::publish_status(uint64_t stamp_ns, uint64_t now_ns) {
 void ControllerNode::handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns) {
   const bool ran = core_.on_pose(service::to_eigen(p.position()), service::to_eigen(p.orientation()),
                                  service::to_eigen(p.velocity()), p.tracking_valid(), p.stamp_ns(), now_ns);
-  on_mode_change();
+  on_mode_change(now_ns);
   if (ran) publish_status(p.stamp_ns(), now_ns);
 }
 
 bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
+  last_imu_stamp_ns_ = imu.stamp_ns();
   const auto out = core_.on_attitude(service::to_eigen(imu.orientation()), service::to_eigen(imu.omega_body()), now_ns);
-  on_mode_change();
+  on_mode_change(now_ns);
   ++imu_steps_;
   if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0) publish_status(imu.stamp_ns(), now_ns);
   if (!out) return false;
@@ -152,7 +156,7 @@ void ControllerNode::handle_control(const pf::msg::VehicleControl& c, uint64_t n
     core_.disarm();
     spdlog::info("{} from '{}': idle", c.action() == pf::msg::CONTROL_KILL ? "KILL" : "DISARM", sender);
   }
-  on_mode_change();
+  on_mode_change(now_ns);
 }
 
 bool ControllerNode::try_answer_control() {

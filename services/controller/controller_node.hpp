@@ -38,7 +38,7 @@ class ControllerNode {
   void handle_control(const pf::msg::VehicleControl& c, uint64_t now_ns);
   void check(uint64_t now_ns);
   void publish_status(uint64_t stamp_ns, uint64_t now_ns);
-  void on_mode_change();
+  void on_mode_change(uint64_t now_ns);
   bool try_answer_control();
 
   uint32_t vehicle_;
@@ -67,6 +67,7 @@ class ControllerNode {
   std::optional<uint64_t> last_answered_step_;
   uint64_t commands_sent_ = 0;
   uint64_t imu_steps_ = 0;
+  uint64_t last_imu_stamp_ns_ = 0;
   Mode last_mode_ = Mode::Idle;
   std::string last_reason_;
   bool fault_logged_ = false;

@@ -25,6 +25,18 @@ inline constexpr const char* kLaunchFileFormat = R"(LAUNCH FILE FORMAT (YAML)
       env: {KEY: value}   # optional extra environment (values may use ${var})
       stop_timeout_s: 5   # default 5; SIGTERM, then SIGKILL after this many seconds
       pass_common: true   # default true; append --domain N (and --vehicle ID if set)
+  arm: {when: ready, timeout_s: 30}
+                          # optional; arm the vehicle once it is ready (realtime stacks, whose
+                          #   vehicle rests until an ARM): after every declared process, starts
+                          #   one more named 'arm' (log RUN_DIR/arm.log), not required, running
+                          #   pf-vehicle-ctl arm --wait-ready TIMEOUT_S --sender pf-launch
+                          #   [--domain N [--vehicle ID]] (found like a bare exec name).
+                          #   when: required; 'ready' (the only value): as soon as
+                          #     pf/vehicle/status says armable, then ARM
+                          #   timeout_s: default 30; how long to wait for that
+                          #   Its exit never stops the launch; pf-launch logs 'arm: vehicle armed'
+                          #   or 'arm: failed (see RUN_DIR/arm.log)', and a failed arm makes the
+                          #   exit status 1 (the stack keeps running until it ends as usual).
 
   Command line of a process: EXEC ARGS... [--config ABS] [--domain N [--vehicle ID]].
   ${name} is replaced in exec, args, config and env values; an unknown name is an error.
@@ -35,7 +47,8 @@ inline constexpr const char* kLaunchFileFormat = R"(LAUNCH FILE FORMAT (YAML)
 
 EXIT STATUS
   0  no process failed (processes stopped by the launcher never count as failed)
-  1  a process exited non-zero or died from a signal on its own, or could not start
+  1  a process exited non-zero or died from a signal on its own, or could not start, or the
+     vehicle was not armed (arm:)
   2  the command line or the launch file was refused; nothing was started
 )";
 

@@ -17,7 +17,8 @@ namespace {
 constexpr int kMaxDomainId = 232;  // highest domain id for which RTPS port mapping stays valid
 
 // Keys are checked against fixed lists so a typo ("respwan") is refused instead of silently ignored.
-const std::vector<std::string> kTopLevelKeys = {"name", "domain", "vehicle", "vars", "processes"};
+const std::vector<std::string> kTopLevelKeys = {"name", "domain", "vehicle", "vars", "processes", "arm"};
+const std::vector<std::string> kArmKeys = {"when", "timeout_s"};
 const std::vector<std::string> kProcessKeys = {"name",    "exec",        "args", "config",         "required",
                                                "respawn", "respawn_max", "env",  "stop_timeout_s", "pass_common"};
 
@@ -180,10 +181,33 @@ ProcessSpec parse_process(const Reader& reader, const YAML::Node& node, const st
   return process;
 }
 
+ArmSpec parse_arm(const Reader& reader, const YAML::Node& node) {
+  ArmSpec arm;
+  arm.line = Reader::line_of(node);
+  bool has_when = false;
+  for (const auto& [key, value] : reader.entries(node, "arm", &kArmKeys)) {
+    const std::string key_path = "arm." + key;
+    if (key == "when") {
+      arm.when = reader.string_value(value, key_path);
+      if (arm.when != "ready")
+        reader.fail(value, key_path,
+                    "'" + arm.when + "' is not supported (the only value is 'ready': arm once the vehicle is armable)");
+      has_when = true;
+    } else if (key == "timeout_s") {
+      arm.timeout_s = reader.positive_seconds(value, key_path);
+    }
+  }
+  // Required, so that a file says when it arms instead of relying on a default it cannot see.
+  if (!has_when) reader.fail(node, "arm.when", "missing required key");
+  return arm;
+}
+
 LaunchSpec parse_root(const Reader& reader, const YAML::Node& root, const std::string& file_label) {
   LaunchSpec spec;
   if (!root.IsMap()) reader.fail(root, "", "expected a mapping at the top level, got " + Reader::describe(root));
   bool has_processes = false;
+  YAML::Node arm_node;
+  std::map<std::string, std::size_t> first_index;
   for (const auto& [key, value] : reader.entries(root, "", &kTopLevelKeys)) {
     if (key == "name") {
       spec.name = reader.string_value(value, key);
@@ -200,7 +224,6 @@ LaunchSpec parse_root(const Reader& reader, const YAML::Node& root, const std::s
       has_processes = true;
       if (!value.IsSequence() || value.size() == 0)
         reader.fail(value, key, "expected a non-empty list of processes, got " + Reader::describe(value));
-      std::map<std::string, std::size_t> first_index;
       for (std::size_t i = 0; i < value.size(); ++i) {
         const std::string path = "processes[" + std::to_string(i) + "]";
         ProcessSpec process = parse_process(reader, value[i], path);
@@ -211,9 +234,19 @@ LaunchSpec parse_root(const Reader& reader, const YAML::Node& root, const std::s
                           std::to_string(it->second) + "])");
         spec.processes.push_back(std::move(process));
       }
+    } else if (key == "arm") {
+      arm_node = value;
+      spec.arm = parse_arm(reader, value);
     }
   }
   if (!has_processes) reader.fail(root, "processes", "missing required key");
+  if (spec.arm) {
+    const auto it = first_index.find(kArmProcessName);
+    if (it != first_index.end())
+      reader.fail(arm_node, "arm",
+                  std::string("adds a process named '") + kArmProcessName + "', but processes[" +
+                      std::to_string(it->second) + "] already has that name");
+  }
   if (spec.name.empty()) {
     // Fall back to the file's stem so a minimal file still gets a readable run directory name.
     spec.name = std::filesystem::path(file_label).stem().string();

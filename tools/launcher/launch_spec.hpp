@@ -29,6 +29,17 @@ struct ProcessSpec {
   bool pass_common = true;
 };
 
+// The process an `arm:` key adds, and what it runs (resolved like a bare exec name).
+inline constexpr const char* kArmProcessName = "arm";
+inline constexpr const char* kArmExec = "pf-vehicle-ctl";
+
+// `arm:` — after the declared processes, one more: pf-vehicle-ctl arm --wait-ready timeout_s.
+struct ArmSpec {
+  std::string when = "ready";  // the only value so far: as soon as the vehicle says it is armable
+  double timeout_s = 30.0;
+  int line = 0;  // of the `arm` key, for errors about the process it becomes
+};
+
 struct LaunchSpec {
   std::string file;       // path of the launch file as given
   std::string directory;  // absolute directory containing the launch file
@@ -37,6 +48,7 @@ struct LaunchSpec {
   std::optional<long long> vehicle;
   std::map<std::string, std::string> vars;
   std::vector<ProcessSpec> processes;
+  std::optional<ArmSpec> arm;
 };
 
 }  // namespace pf::launch

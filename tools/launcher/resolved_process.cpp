@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include "launch_error.hpp"
 #include "substitution.hpp"
@@ -81,6 +82,33 @@ std::string resolve_config(const std::string& config, const LaunchSpec& spec, co
   throw LaunchFileError(spec.file, source.line, source.key_path, "config file not found (looked for " + looked + ")");
 }
 
+void append_common(std::vector<std::string>& argv, const LaunchSpec& spec, int domain) {
+  argv.push_back("--domain");
+  argv.push_back(std::to_string(domain));
+  if (spec.vehicle) {
+    argv.push_back("--vehicle");
+    argv.push_back(std::to_string(*spec.vehicle));
+  }
+}
+
+std::string seconds_arg(double s) {
+  std::ostringstream out;
+  out << s;
+  return out.str();
+}
+
+ResolvedProcess arm_process(const ArmSpec& arm, const LaunchSpec& spec, const ResolveOptions& options, int domain) {
+  ResolvedProcess out;
+  out.name = kArmProcessName;
+  out.role = ProcessRole::Arm;
+  const SourcedString exec{kArmExec, "arm", arm.line};
+  out.exec_path = resolve_exec(exec.text, spec, options, exec);
+  // The ARM itself gets pf-vehicle-ctl's default --timeout: once armable, the vehicle answers at once.
+  out.argv = {out.exec_path, "arm", "--wait-ready", seconds_arg(arm.timeout_s), "--sender", "pf-launch"};
+  append_common(out.argv, spec, domain);
+  return out;
+}
+
 }  // namespace
 
 std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const ResolveOptions& options) {
@@ -108,17 +136,11 @@ std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const Res
       out.argv.push_back("--config");
       out.argv.push_back(resolve_config(config, spec, options, *process.config));
     }
-    if (process.pass_common) {
-      out.argv.push_back("--domain");
-      out.argv.push_back(std::to_string(domain));
-      if (spec.vehicle) {
-        out.argv.push_back("--vehicle");
-        out.argv.push_back(std::to_string(*spec.vehicle));
-      }
-    }
+    if (process.pass_common) append_common(out.argv, spec, domain);
     for (const auto& [key, value] : process.env) out.env.emplace_back(key, expand_vars(value, vars, spec.file));
     resolved.push_back(std::move(out));
   }
+  if (spec.arm) resolved.push_back(arm_process(*spec.arm, spec, options, domain));
   return resolved;
 }
 

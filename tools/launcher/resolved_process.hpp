@@ -10,8 +10,13 @@
 
 namespace pf::launch {
 
+// Declared: a process of the file's `processes:`. Arm: the one `arm:` adds; the supervisor
+// reports how it ended as the arming's outcome.
+enum class ProcessRole { Declared, Arm };
+
 struct ResolvedProcess {
   std::string name;
+  ProcessRole role = ProcessRole::Declared;
   std::string exec_path;                                  // absolute
   std::vector<std::string> argv;                          // argv[0] == exec_path
   std::vector<std::pair<std::string, std::string>> env;  // added on top of the launcher's environment
@@ -28,7 +33,9 @@ struct ResolveOptions {
   std::string launcher_dir;  // absolute; where sibling pf-* executables live
 };
 
-// Expands ${var}, resolves exec and config paths and appends the common arguments.
+// Expands ${var}, resolves exec and config paths and appends the common arguments. With `arm:`,
+// the arm process comes last: pf-vehicle-ctl arm --wait-ready TIMEOUT --sender pf-launch, with the
+// common arguments, not required.
 // Throws LaunchFileError for unknown variables, executables or config files that cannot be found.
 std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const ResolveOptions& options);
 

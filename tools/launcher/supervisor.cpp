@@ -242,6 +242,10 @@ class Supervisor {
   void on_exit(ProcessState& state, const RunRecord& run, Clock::time_point now) {
     log_.info("'{}' pid {} {}{}", state.spec->name, run.pid, describe_exit(run),
               run.stopped_by_launcher ? " (stopped by launcher)" : "");
+    if (state.spec->role == ProcessRole::Arm) {
+      on_arm_exit(state, run);
+      return;
+    }
     if (shutting_down_) return;  // exits during shutdown are the shutdown's doing, not failures
     const bool clean = run.exit_code && *run.exit_code == 0;
     if (!clean && state.spec->respawn && state.respawns_used < state.spec->respawn_max) {
@@ -252,6 +256,25 @@ class Supervisor {
     }
     if (!clean) fail(state, describe_exit(run));
     if (state.spec->required) begin_shutdown("required process '" + state.spec->name + "' " + describe_exit(run));
+  }
+
+  // The arm process's end is the arming's outcome: one line that says it, and never a reason to
+  // stop the others (a stack that did not arm is still worth inspecting). A failed arm still
+  // counts as a failure of the launch: the flight it asked for did not happen.
+  void on_arm_exit(ProcessState& state, const RunRecord& run) {
+    if (run.exit_code && *run.exit_code == 0) {
+      log_.info("arm: vehicle armed");
+      return;
+    }
+    if (shutting_down_ || run.stopped_by_launcher) {
+      log_.info("arm: stopped before the vehicle was armed (see {})", state.outcome.log_path);
+      return;
+    }
+    state.outcome.failed = true;
+    state.outcome.failure = describe_exit(run);
+    const std::string line = "arm: failed (see " + state.outcome.log_path + ")";
+    failures_.push_back(line);
+    log_.error("{}", line);
   }
 
   void respawn_due(Clock::time_point now) {

@@ -45,8 +45,6 @@ class VehicleLink {
   bool send(Action action, const std::string& sender, bool new_request);
 
  private:
-  void notify();
-
   uint32_t vehicle_;
   pf::dds::Participant participant_;
   pf::dds::Reader<pf::msg::VehicleStatus> status_reader_;

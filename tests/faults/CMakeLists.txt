@@ -1,0 +1,7 @@
+# Fault injection: the real services with one input lost mid-flight, asserted on the recording.
+# Each test has its own DDS domain (176..189) so ctest may run them in parallel.
+add_executable(pf_fault_tests fault_lockstep_test.cpp ${PROJECT_SOURCE_DIR}/tests/integration/stack_harness.cpp)
+target_include_directories(pf_fault_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration ${PROJECT_SOURCE_DIR})
+target_link_libraries(pf_fault_tests PRIVATE pf_flight_log pf_test_files GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
+add_dependencies(pf_fault_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-launch)
+gtest_discover_tests(pf_fault_tests PROPERTIES LABELS integration TIMEOUT 600 DISCOVERY_TIMEOUT 60)

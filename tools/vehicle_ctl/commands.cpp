@@ -1,0 +1,179 @@
+#include "vehicle_ctl/commands.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "vehicle_ctl/vehicle_link.hpp"
+
+namespace pf::vehicle_ctl {
+namespace {
+
+using std::chrono::duration;
+using std::chrono::milliseconds;
+
+constexpr auto kProgressPeriod = std::chrono::seconds(1);
+// After the first reader of pf/vehicle/control matched, how long to give the others (vehicle,
+// controller, recorder) before sending: the topic is volatile, so a reader that matches later
+// never sees the sample. Re-sending (below) covers one that takes longer still.
+constexpr milliseconds kMatchSettle{250};
+// A KILL is repeated often: it must land even if the vehicle's reader matched late.
+constexpr milliseconds kKillResend{200};
+constexpr milliseconds kResend{1000};
+// `status` without --watch: the controller publishes its status only while its position loop
+// runs, best effort, so it gets this long after the vehicle's.
+constexpr milliseconds kControllerGrace{1000};
+
+Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::duration>(duration<double>(s)); }
+double since(Clock::time_point t) { return duration<double>(Clock::now() - t).count(); }
+
+void print_line(const std::string& line) {
+  std::fputs(line.c_str(), stdout);
+  if (line.empty() || line.back() != '\n') std::fputc('\n', stdout);
+  // Also when stdout is a file (pf-launch's arm.log): progress must show up as it happens.
+  std::fflush(stdout);
+}
+
+void print(const Options& o, const std::string& text, const nlohmann::json& json) {
+  print_line(o.json ? json.dump() : text);
+}
+
+// Waits (printing progress once a second) until the vehicle is armable or armed, is killed
+// (waiting cannot help then), or the time is up. The ARM is sent afterwards in every case, so
+// the vehicle itself says why it refuses.
+void wait_until_armable(const VehicleLink& link, const Options& o, Clock::time_point start) {
+  const double limit = *o.wait_ready_s;
+  const auto end = start + seconds(limit);
+  auto next_progress = Clock::now();
+  for (;;) {
+    const auto snap = link.snapshot();
+    const auto& v = *snap.vehicle;
+    if (v.armable() || v.arming() == pf::msg::ARMING_ARMED || v.arming() == pf::msg::ARMING_KILLED) return;
+    const auto now = Clock::now();
+    if (now >= end || pf::dds::StopSignal::requested()) return;
+    if (now >= next_progress) {
+      print(o, readiness_text(v, snap.controller, since(start), limit),
+            readiness_json(v, snap.controller, since(start), limit));
+      next_progress += kProgressPeriod;
+    }
+    link.wait_update(snap.updates, std::min(end, next_progress));
+  }
+}
+
+ControlReport control(Action action, const Options& o) {
+  ControlReport report;
+  report.action = action;
+  report.vehicle = o.vehicle;
+  report.domain = o.domain;
+  report.timeout_s = o.timeout_s;
+  VehicleLink link(o.domain, o.vehicle, true);
+  const auto start = Clock::now();
+  if (action != Action::Kill) {
+    // A vehicle that says nothing is not sent ARM or DISARM blind: its answer could not be told
+    // from an earlier one. KILL goes out regardless.
+    const double find_s = std::max(o.timeout_s, o.wait_ready_s.value_or(0.0));
+    if (!link.wait_vehicle(start + seconds(find_s))) {
+      report.interrupted = pf::dds::StopSignal::requested();
+      report.timeout_s = find_s;
+      return report;
+    }
+    if (action == Action::Arm && o.wait_ready_s) wait_until_armable(link, o, start);
+  }
+  if (pf::dds::StopSignal::requested()) {
+    report.interrupted = true;
+    report.latest = link.snapshot().vehicle;
+    return report;
+  }
+
+  const auto deadline = Clock::now() + seconds(o.timeout_s);
+  report.reader_matched = link.wait_control_readers(1, deadline);
+  if (report.reader_matched && action != Action::Kill) {
+    link.wait_control_readers(2, std::min(deadline, Clock::now() + kMatchSettle));
+  }
+  const VehicleLink::Snapshot before = link.snapshot();
+  const Judge judge(action, before.vehicle);
+  report.latest = before.vehicle;
+  report.sent = link.send(action, o.sender, true);
+  const auto sent_at = Clock::now();
+  const auto resend = action == Action::Kill ? kKillResend : kResend;
+  auto next_send = sent_at + resend;
+  for (;;) {
+    const auto snap = link.snapshot();
+    // Only statuses heard after sending can answer this control.
+    if (snap.vehicle_count > before.vehicle_count) {
+      report.latest = snap.vehicle;
+      report.outcome = judge.judge(*snap.vehicle, since(sent_at));
+      if (report.outcome != Outcome::Pending) break;
+    }
+    const auto now = Clock::now();
+    if (pf::dds::StopSignal::requested()) {
+      report.interrupted = true;
+      break;
+    }
+    if (now >= deadline) break;
+    if (now >= next_send) {
+      // The same request again (same seq): ARM, DISARM and KILL are idempotent for the vehicle
+      // and the controller, and a reader that matched after the first send gets it now.
+      report.sent = link.send(action, o.sender, false) || report.sent;
+      next_send += resend;
+    }
+    link.wait_update(snap.updates, std::min(deadline, next_send));
+  }
+  return report;
+}
+
+}  // namespace
+
+int run_control(Action action, const Options& o) {
+  const ControlReport report = control(action, o);
+  print(o, report_text(report), report_json(report));
+  return exit_code(report);
+}
+
+int run_status(const Options& o) {
+  VehicleLink link(o.domain, o.vehicle, false);
+  const auto start = Clock::now();
+  if (!o.watch) {
+    const bool heard = link.wait_vehicle(start + seconds(o.timeout_s));
+    if (heard) {
+      const auto grace_end = Clock::now() + kControllerGrace;
+      for (auto snap = link.snapshot(); !snap.controller && Clock::now() < grace_end && !pf::dds::StopSignal::requested();
+           snap = link.snapshot()) {
+        link.wait_update(snap.updates, grace_end);
+      }
+    }
+    const auto snap = link.snapshot();
+    nlohmann::json json = status_json(o.vehicle, snap.vehicle, snap.controller);
+    std::string text = status_text(o.vehicle, snap.vehicle, snap.controller);
+    if (!heard) {
+      const std::string missing = no_vehicle_text(o.vehicle, o.domain, o.timeout_s);
+      json["message"] = missing;
+      text += missing;
+    }
+    print(o, text, json);
+    return heard ? 0 : 1;
+  }
+  std::string last_key;
+  auto next_print = start;
+  bool said_waiting = false;
+  while (!pf::dds::StopSignal::requested()) {
+    const auto snap = link.snapshot();
+    const auto now = Clock::now();
+    if (!snap.vehicle && !said_waiting && now >= start + seconds(o.timeout_s)) {
+      print(o, "waiting for vehicle " + std::to_string(o.vehicle) + " on domain " + std::to_string(o.domain),
+            {{"waiting", "vehicle"}, {"vehicle_id", o.vehicle}, {"domain", o.domain}});
+      said_waiting = true;
+    }
+    const std::string key = watch_key(snap.vehicle, snap.controller);
+    // A change is shown at once, a steady state once a second.
+    if (snap.vehicle && (key != last_key || now >= next_print)) {
+      print(o, status_text(o.vehicle, snap.vehicle, snap.controller) + "---",
+            status_json(o.vehicle, snap.vehicle, snap.controller));
+      last_key = key;
+      next_print = now + kProgressPeriod;
+    }
+    link.wait_update(snap.updates, snap.vehicle ? next_print : now + kProgressPeriod);
+  }
+  return 0;
+}
+
+}  // namespace pf::vehicle_ctl
