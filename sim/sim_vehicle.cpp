@@ -2,7 +2,8 @@
 
 namespace pf::sim {
 
-SimVehicle::SimVehicle(const vehicle::SafetyConfig& safety, const PlantConfig& plant, const RigidBodyState& initial)
+SimVehicle::SimVehicle(const vehicle::SafetyConfig& safety, const PlantConfig& plant,
+                       const RigidBodyState& initial)
     : Vehicle(safety), plant_(plant, initial) {}
 
 StepReport SimVehicle::step(double dt) { return plant_.step(held(), dt); }

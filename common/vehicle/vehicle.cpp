@@ -9,30 +9,42 @@ namespace pf::vehicle {
 
 const char* to_string(Arming arming) {
   switch (arming) {
-    case Arming::Disarmed: return "disarmed";
-    case Arming::Armed: return "armed";
-    case Arming::Killed: return "killed";
+    case Arming::Disarmed:
+      return "disarmed";
+    case Arming::Armed:
+      return "armed";
+    case Arming::Killed:
+      return "killed";
   }
   return "?";
 }
 
 const char* to_string(ControlAction action) {
   switch (action) {
-    case ControlAction::Arm: return "ARM";
-    case ControlAction::Disarm: return "DISARM";
-    case ControlAction::Kill: return "KILL";
+    case ControlAction::Arm:
+      return "ARM";
+    case ControlAction::Disarm:
+      return "DISARM";
+    case ControlAction::Kill:
+      return "KILL";
   }
   return "?";
 }
 
 const char* to_string(Verdict verdict) {
   switch (verdict) {
-    case Verdict::Applied: return "applied";
-    case Verdict::Clamped: return "clamped to the vehicle's limits";
-    case Verdict::NotFinite: return "not finite";
-    case Verdict::NotArmed: return "vehicle not armed";
-    case Verdict::Killed: return "vehicle killed";
-    case Verdict::Stale: return "stale";
+    case Verdict::Applied:
+      return "applied";
+    case Verdict::Clamped:
+      return "clamped to the vehicle's limits";
+    case Verdict::NotFinite:
+      return "not finite";
+    case Verdict::NotArmed:
+      return "vehicle not armed";
+    case Verdict::Killed:
+      return "vehicle killed";
+    case Verdict::Stale:
+      return "stale";
   }
   return "?";
 }
@@ -43,7 +55,8 @@ std::string seconds(double s) { return fmt::format("{:.3f} s", s); }
 }  // namespace
 
 Vehicle::Vehicle(const SafetyConfig& config)
-    : config_(config), timeout_ns_(seconds_to_ns(config.command_timeout_s)),
+    : config_(config),
+      timeout_ns_(seconds_to_ns(config.command_timeout_s)),
       disarm_ns_(seconds_to_ns(config.disarm_after_stale_s)) {
   status_.reason = "disarmed: waiting for ARM";
 }
@@ -56,8 +69,9 @@ Verdict Vehicle::submit(const Command& c, uint64_t now_ns) {
   std::lock_guard lock(mutex_);
   if (!std::isfinite(c.thrust) || !c.torque_body.allFinite()) {
     ++status_.commands_refused;
-    set_reason_locked("refused a non-finite command (state stamp " + std::to_string(c.state_stamp_ns) + " ns)",
-                      "non-finite");
+    set_reason_locked(
+        "refused a non-finite command (state stamp " + std::to_string(c.state_stamp_ns) + " ns)",
+        "non-finite");
     return Verdict::NotFinite;
   }
   have_seen_ = true;
@@ -66,8 +80,9 @@ Verdict Vehicle::submit(const Command& c, uint64_t now_ns) {
   // A command answering a state sample older than the timeout would steer by the past.
   if (now_ns > c.state_stamp_ns && now_ns - c.state_stamp_ns > timeout_ns_) {
     ++status_.commands_refused;
-    set_reason_locked("refused a stale command: it answers a state " + seconds(age_s(c.state_stamp_ns, now_ns)) +
-                          " old (limit " + seconds(config_.command_timeout_s) + ")",
+    set_reason_locked("refused a stale command: it answers a state " +
+                          seconds(age_s(c.state_stamp_ns, now_ns)) + " old (limit " +
+                          seconds(config_.command_timeout_s) + ")",
                       "stale-command");
     return Verdict::Stale;
   }
@@ -80,7 +95,8 @@ Verdict Vehicle::submit(const Command& c, uint64_t now_ns) {
   if (config_.limits_enabled) {
     const ActuatorSetpoint raw = s;
     s.thrust = std::clamp(s.thrust, config_.min_thrust_n, config_.max_thrust_n);
-    for (int i = 0; i < 3; ++i) s.torque_body[i] = std::clamp(s.torque_body[i], -config_.max_torque_nm, config_.max_torque_nm);
+    for (int i = 0; i < 3; ++i)
+      s.torque_body[i] = std::clamp(s.torque_body[i], -config_.max_torque_nm, config_.max_torque_nm);
     clamped = s.thrust != raw.thrust || s.torque_body != raw.torque_body;
   }
   ++status_.commands_accepted;
@@ -107,7 +123,8 @@ bool Vehicle::armable_locked(uint64_t now_ns, std::string* why) const {
     return refuse("commands stale: the last one answers a state " + seconds(age) + " old (limit " +
                   seconds(config_.command_timeout_s) + ")");
   }
-  if (!last_seen_ready_) return refuse("controller not ready: its inputs (pose, IMU, set-point) are not all fresh");
+  if (!last_seen_ready_)
+    return refuse("controller not ready: its inputs (pose, IMU, set-point) are not all fresh");
   if (why) why->clear();
   return true;
 }
@@ -169,10 +186,12 @@ void Vehicle::staleness_locked(uint64_t now_ns) {
   const uint64_t age = now_ns - last_accepted_ns_;
   if (age > disarm_ns_) {
     cut_locked("");
-    set_arming_locked(Arming::Disarmed, "commands stale for " + seconds(age * 1e-9) + ": disarmed, a new ARM is needed");
+    set_arming_locked(Arming::Disarmed,
+                      "commands stale for " + seconds(age * 1e-9) + ": disarmed, a new ARM is needed");
   } else if (age > timeout_ns_ && status_.motors_on) {
     ++status_.stale_cuts;
-    cut_locked("commands stale (" + seconds(age * 1e-9) + ", limit " + seconds(config_.command_timeout_s) + "): motors cut");
+    cut_locked("commands stale (" + seconds(age * 1e-9) + ", limit " + seconds(config_.command_timeout_s) +
+               "): motors cut");
   }
 }
 
@@ -207,7 +226,8 @@ void Vehicle::set_reason_locked(const std::string& reason, const std::string& ki
 VehicleStatus Vehicle::status(uint64_t now_ns) const {
   std::lock_guard lock(mutex_);
   VehicleStatus s = status_;
-  s.command_fresh = have_seen_ && !(now_ns > last_seen_stamp_ns_ && now_ns - last_seen_stamp_ns_ > timeout_ns_);
+  s.command_fresh =
+      have_seen_ && !(now_ns > last_seen_stamp_ns_ && now_ns - last_seen_stamp_ns_ > timeout_ns_);
   s.armable = status_.arming != Arming::Armed && armable_locked(now_ns, nullptr);
   return s;
 }

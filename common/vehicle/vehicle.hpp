@@ -16,8 +16,8 @@
 
 namespace pf::vehicle {
 
-enum class Arming : uint8_t { Disarmed = 0, Armed = 1, Killed = 2 };  // IDL ARMING_*
-enum class ControlAction : uint8_t { Arm = 0, Disarm = 1, Kill = 2 };   // IDL CONTROL_*
+enum class Arming : uint8_t { Disarmed = 0, Armed = 1, Killed = 2 };   // IDL ARMING_*
+enum class ControlAction : uint8_t { Arm = 0, Disarm = 1, Kill = 2 };  // IDL CONTROL_*
 
 const char* to_string(Arming arming);
 const char* to_string(ControlAction action);
@@ -26,7 +26,7 @@ struct Command {
   uint64_t state_stamp_ns = 0;  // vehicle-clock stamp of the state sample this command answers
   double thrust = 0.0;          // along body z [N]
   Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();  // [N m]
-  bool controller_ready = false;  // the controller's inputs are all fresh
+  bool controller_ready = false;                          // the controller's inputs are all fresh
 };
 
 // What a backend is asked to produce: already checked and within limits.
@@ -36,12 +36,12 @@ struct ActuatorSetpoint {
 };
 
 struct SafetyConfig {
-  double command_timeout_s = 0.05;     // an accepted command older than this: motors cut
-  double disarm_after_stale_s = 0.5;   // stale this long: disarmed, a new ARM is needed
-  bool limits_enabled = false;         // clamp to the envelope below (off: the paper's unlimited plant)
+  double command_timeout_s = 0.05;    // an accepted command older than this: motors cut
+  double disarm_after_stale_s = 0.5;  // stale this long: disarmed, a new ARM is needed
+  bool limits_enabled = false;        // clamp to the envelope below (off: the paper's unlimited plant)
   double min_thrust_n = 0.0;
   double max_thrust_n = 10.0;
-  double max_torque_nm = 1.0;          // per body axis
+  double max_torque_nm = 1.0;  // per body axis
 };
 
 enum class Verdict : uint8_t { Applied, Clamped, NotFinite, NotArmed, Killed, Stale };
@@ -64,8 +64,8 @@ struct VehicleStatus {
   uint64_t deadline_misses = 0;
   uint64_t stale_cuts = 0;
   std::string last_control_sender;
-  std::string reason;     // the latest refusal, cut or state change
-  uint64_t version = 0;   // grows on every change of arming, motors_on or reason
+  std::string reason;    // the latest refusal, cut or state change
+  uint64_t version = 0;  // grows on every change of arming, motors_on or reason
 };
 
 class Vehicle {

@@ -13,16 +13,20 @@ constexpr auto kCheckPeriod = std::chrono::milliseconds(1);
 constexpr uint64_t kFailsafeStatusEvery = 10;
 const char* mode_name(Mode m) {
   switch (m) {
-    case Mode::Idle: return "IDLE";
-    case Mode::Flying: return "FLYING";
-    case Mode::Failsafe: return "FAILSAFE";
+    case Mode::Idle:
+      return "IDLE";
+    case Mode::Flying:
+      return "FLYING";
+    case Mode::Failsafe:
+      return "FAILSAFE";
   }
   return "?";
 }
 }  // namespace
 
-ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle, const control::ControllerProfile& profile,
-                               const ControllerNodeConfig& config, dds::HealthPublisher& health)
+ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle,
+                               const control::ControllerProfile& profile, const ControllerNodeConfig& config,
+                               dds::HealthPublisher& health)
     : vehicle_(vehicle),
       config_(config),
       lockstep_(config.clock == service::ClockMode::Lockstep),
@@ -35,17 +39,33 @@ ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle, 
   status_writer_ = participant.make_writer<pf::msg::ControllerStatusPubSubType>(dds::kControllerStatus, qos);
   auto mine = [this](auto&& msg) { return msg.vehicle_id() == vehicle_; };
   pose_reader_ = participant.make_reader<pf::msg::MocapPosePubSubType>(
-      dds::kMocapPose, [this, mine](const auto& m) { if (mine(m)) events_.push(m); }, qos);
+      dds::kMocapPose,
+      [this, mine](const auto& m) {
+        if (mine(m)) events_.push(m);
+      },
+      qos);
   imu_reader_ = participant.make_reader<pf::msg::ImuStatePubSubType>(
-      dds::kImu, [this, mine](const auto& m) { if (mine(m)) events_.push(m); }, qos);
+      dds::kImu,
+      [this, mine](const auto& m) {
+        if (mine(m)) events_.push(m);
+      },
+      qos);
   setpoint_reader_ = participant.make_reader<pf::msg::SetpointPubSubType>(
-      dds::kSetpoint, [this, mine](const auto& m) { if (mine(m)) events_.push(m); }, qos);
-  control_reader_ = participant.make_reader<pf::msg::VehicleControlPubSubType>(
-      dds::kVehicleControl, [this, mine](const auto& m) { if (mine(m)) events_.push(m); });
+      dds::kSetpoint,
+      [this, mine](const auto& m) {
+        if (mine(m)) events_.push(m);
+      },
+      qos);
+  control_reader_ = participant.make_reader<pf::msg::VehicleControlPubSubType>(dds::kVehicleControl,
+                                                                               [this, mine](const auto& m) {
+                                                                                 if (mine(m)) events_.push(m);
+                                                                               });
   if (lockstep_) {
     ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
-    clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
-        dds::kLockstepClock, [this, mine](const auto& m) { if (mine(m)) events_.push(m); });
+    clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(dds::kLockstepClock,
+                                                                              [this, mine](const auto& m) {
+                                                                                if (mine(m)) events_.push(m);
+                                                                              });
   }
   const auto& f = core_.failsafe_config();
   spdlog::info("watchdog: pose {:.4f} s, IMU {:.4f} s, set-point {:.1f} s; failsafe descent {:.2f} m/s",
@@ -84,8 +104,11 @@ void ControllerNode::handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns
     // Rate-limited: a flood of bad set-points must not flood the log either.
     const uint64_t n = core_.setpoints_rejected();
     if (n <= 5 || n % 100 == 0) {
-      spdlog::warn("dropped invalid set-point seq {} (NaN/inf or out of range); {} dropped so far; keeping ({}, {}, {})",
-                   s.seq(), n, core_.reference().position.x(), core_.reference().position.y(), core_.reference().position.z());
+      spdlog::warn(
+          "dropped invalid set-point seq {} (NaN/inf or out of range); {} dropped so far; keeping ({}, {}, "
+          "{})",
+          s.seq(), n, core_.reference().position.x(), core_.reference().position.y(),
+          core_.reference().position.z());
     }
   }
   on_mode_change(now_ns);
@@ -114,18 +137,28 @@ void ControllerNode::handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns) {
   const bool ran = core_.on_pose(service::to_eigen(p.position()), service::to_eigen(p.orientation()),
                                  service::to_eigen(p.velocity()), p.tracking_valid(), p.stamp_ns(), now_ns);
   on_mode_change(now_ns);
-  if (ran) publish_status(p.stamp_ns(), now_ns);
+  if (!ran) return;
+  // Lockstep: published after this step's attitude loop, so the status's attitude_error belongs
+  // to its q_desired (2 ln(q (x) q_d*) of this very step).
+  if (lockstep_) {
+    status_due_stamp_ = p.stamp_ns();
+  } else {
+    publish_status(p.stamp_ns(), now_ns);
+  }
 }
 
 bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
   last_imu_stamp_ns_ = imu.stamp_ns();
-  const auto out = core_.on_attitude(service::to_eigen(imu.orientation()), service::to_eigen(imu.omega_body()), now_ns);
+  const auto out =
+      core_.on_attitude(service::to_eigen(imu.orientation()), service::to_eigen(imu.omega_body()), now_ns);
   on_mode_change(now_ns);
   ++imu_steps_;
-  if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0) publish_status(imu.stamp_ns(), now_ns);
+  if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0)
+    publish_status(imu.stamp_ns(), now_ns);
   if (!out) return false;
   if (fault_.active(imu.stamp_ns())) {
-    if (!fault_logged_) spdlog::warn("fault injected: commands stopped at t = {:.3f} s", imu.stamp_ns() * 1e-9);
+    if (!fault_logged_)
+      spdlog::warn("fault injected: commands stopped at t = {:.3f} s", imu.stamp_ns() * 1e-9);
     fault_logged_ = true;
     return false;
   }
@@ -180,6 +213,10 @@ bool ControllerNode::try_answer_control() {
   } else {
     check(now);  // no IMU sample this step: the watchdog still runs on simulated time
   }
+  if (status_due_stamp_) {
+    publish_status(*status_due_stamp_, now);
+    status_due_stamp_.reset();
+  }
   if (!sent) service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, clock.step(), commands_sent_);
   last_answered_step_ = clock.step();
   pending_control_.reset();
@@ -198,16 +235,22 @@ int ControllerNode::run() {
     const uint64_t now = lockstep_ ? 0 : service::monotonic_ns();
     if (auto* s = std::get_if<pf::msg::Setpoint>(&*event)) {
       ++setpoints_received_;
-      if (lockstep_) pending_setpoints_.push_back(*s);
-      else handle_setpoint(*s, now);
+      if (lockstep_)
+        pending_setpoints_.push_back(*s);
+      else
+        handle_setpoint(*s, now);
     } else if (auto* p = std::get_if<pf::msg::MocapPose>(&*event)) {
       ++poses_received_;
-      if (lockstep_) pending_poses_.push_back(*p);
-      else handle_pose(*p, now);
+      if (lockstep_)
+        pending_poses_.push_back(*p);
+      else
+        handle_pose(*p, now);
     } else if (auto* imu = std::get_if<pf::msg::ImuState>(&*event)) {
       ++imu_received_;
-      if (lockstep_) pending_imu_.push_back(*imu);
-      else handle_imu(*imu, now);
+      if (lockstep_)
+        pending_imu_.push_back(*imu);
+      else
+        handle_imu(*imu, now);
     } else if (auto* control = std::get_if<pf::msg::VehicleControl>(&*event)) {
       // Lockstep: simulated time of the last step answered; an operator's ARM is not part of
       // the deterministic schedule anyway.
@@ -215,8 +258,8 @@ int ControllerNode::run() {
     } else {
       const auto& clock = std::get<pf::msg::LockstepClock>(*event);
       if (clock.phase() == pf::msg::PHASE_END) {
-        spdlog::info("lockstep run ended at step {}: {} commands, {} set-points rejected", clock.step(), commands_sent_,
-                     core_.setpoints_rejected());
+        spdlog::info("lockstep run ended at step {}: {} commands, {} set-points rejected", clock.step(),
+                     commands_sent_, core_.setpoints_rejected());
         return 0;
       }
       if (clock.phase() != pf::msg::PHASE_CONTROL) continue;

@@ -68,6 +68,8 @@ class ControllerNode {
   uint64_t commands_sent_ = 0;
   uint64_t imu_steps_ = 0;
   uint64_t last_imu_stamp_ns_ = 0;
+  std::optional<uint64_t>
+      status_due_stamp_;  // lockstep: a position-loop status to publish after the IMU step
   Mode last_mode_ = Mode::Idle;
   std::string last_reason_;
   bool fault_logged_ = false;

@@ -25,11 +25,13 @@ sim::PlantConfig plant_config(const PlantConfig& c, const sim::LoopTiming& timin
 }
 }  // namespace
 
-PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common, const sim::LoopTiming& timing)
+PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common,
+                     const sim::LoopTiming& timing)
     : config_(config),
       common_(common),
       timing_(timing),
-      fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep, {"imu-stop"})),
+      fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
+                                           {"imu-stop"})),
       qos_(config.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep),
       vehicle_(config.safety, plant_config(config, timing), config.initial),
       imu_model_(sim::noise_by_name(config.noise), config.seed),
@@ -59,27 +61,31 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
       dds::kCommand, on_command, qos_, [this] { vehicle_.deadline_missed(vehicle_now_ns_.load()); });
   control_reader_ = participant_.make_reader<pf::msg::VehicleControlPubSubType>(
       dds::kVehicleControl, [this](const pf::msg::VehicleControl& c) { on_control(c); });
-  ack_reader_ = participant_.make_reader<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck, [this](const pf::msg::LockstepAck& a) {
-    if (a.vehicle_id() != common_.vehicle) return;
-    {
-      std::lock_guard lock(mutex_);
-      auto& slot = acks_[a.node().to_string()];
-      if (a.step() >= slot.first) slot = {a.step(), a.published_count()};
-    }
-    cv_.notify_all();
-  });
+  ack_reader_ = participant_.make_reader<pf::msg::LockstepAckPubSubType>(
+      dds::kLockstepAck, [this](const pf::msg::LockstepAck& a) {
+        if (a.vehicle_id() != common_.vehicle) return;
+        {
+          std::lock_guard lock(mutex_);
+          auto& slot = acks_[a.node().to_string()];
+          if (a.step() >= slot.first) slot = {a.step(), a.published_count()};
+        }
+        cv_.notify_all();
+      });
   clock_msg_.vehicle_id(common.vehicle);
 }
 
 void PlantNode::on_control(const pf::msg::VehicleControl& c) {
   if (c.vehicle_id() != common_.vehicle) return;
   if (c.action() > pf::msg::CONTROL_KILL) {
-    spdlog::warn("ignored a vehicle control with unknown action {} from '{}'", c.action(), c.sender().to_string());
+    spdlog::warn("ignored a vehicle control with unknown action {} from '{}'", c.action(),
+                 c.sender().to_string());
     return;
   }
   const auto action = static_cast<vehicle::ControlAction>(c.action());
   const auto result = vehicle_.control(action, c.sender().to_string(), vehicle_now_ns_.load());
-  if (!result.accepted) spdlog::warn("{} from '{}' refused: {}", vehicle::to_string(action), c.sender().to_string(), result.reason);
+  if (!result.accepted)
+    spdlog::warn("{} from '{}' refused: {}", vehicle::to_string(action), c.sender().to_string(),
+                 result.reason);
 }
 
 void PlantNode::publish_state(uint64_t step) {
@@ -99,7 +105,8 @@ void PlantNode::publish_state(uint64_t step) {
   truth_writer_.write(truth);
 
   if (fault_.active(stamp)) {
-    if (!imu_fault_logged_) spdlog::warn("fault injected: IMU stream stopped at t = {:.3f} s", timing_.time_s(step));
+    if (!imu_fault_logged_)
+      spdlog::warn("fault injected: IMU stream stopped at t = {:.3f} s", timing_.time_s(step));
     imu_fault_logged_ = true;
   } else {
     const sim::ImuMeasurement m = imu_model_.measure(state);
@@ -161,13 +168,15 @@ void PlantNode::publish_clock(uint64_t step, uint8_t phase) {
 
 bool PlantNode::wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who,
                               bool resend_clock) {
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.step_timeout_s);
+  const auto give_up =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.step_timeout_s);
   std::unique_lock lock(mutex_);
   while (!answered()) {
     if (dds::StopSignal::requested()) return false;
     if (std::chrono::steady_clock::now() > give_up) {
-      throw std::runtime_error("lockstep: no answer from " + who() + " for step " + std::to_string(clock_msg_.step()) +
-                               " within " + std::to_string(config_.step_timeout_s) + " s");
+      throw std::runtime_error("lockstep: no answer from " + who() + " for step " +
+                               std::to_string(clock_msg_.step()) + " within " +
+                               std::to_string(config_.step_timeout_s) + " s");
     }
     if (!cv_.wait_for(lock, kResendPeriod, answered) && resend_clock) {
       lock.unlock();
@@ -197,7 +206,8 @@ PlantNode::ControllerAnswer PlantNode::wait_for_controller(uint64_t step, vehicl
     auto it = acks_.find(service::kControllerPeer);
     return it != acks_.end() && it->second.first >= step;
   };
-  if (!wait_answered([&] { return has_command() || acked(); }, [] { return std::string("the controller"); })) {
+  if (!wait_answered([&] { return has_command() || acked(); },
+                     [] { return std::string("the controller"); })) {
     return ControllerAnswer::Stopped;
   }
   std::lock_guard lock(mutex_);
@@ -211,8 +221,9 @@ void PlantNode::step_vehicle(uint64_t k) {
   vehicle_.tick(now);
   const sim::StepReport report = vehicle_.step(timing_.attitude_period_s());
   if (vehicle_.plant().diverged()) {
-    throw std::runtime_error("the simulated vehicle diverged at t = " + std::to_string(timing_.time_s(k + 1)) +
-                             " s: " + vehicle_.plant().divergence_reason());
+    throw std::runtime_error(
+        "the simulated vehicle diverged at t = " + std::to_string(timing_.time_s(k + 1)) +
+        " s: " + vehicle_.plant().divergence_reason());
   }
   if (report.touched_down) {
     spdlog::info("touchdown at t = {:.3f} s, {:.3f} m/s", timing_.time_s(k + 1), report.touchdown_speed_mps);
@@ -221,21 +232,26 @@ void PlantNode::step_vehicle(uint64_t k) {
 }
 
 int PlantNode::run() {
-  health_.set(pf::msg::HEALTH_READY, std::string("clock ") + service::to_string(config_.clock) + "; vehicle disarmed");
+  health_.set(pf::msg::HEALTH_READY,
+              std::string("clock ") + service::to_string(config_.clock) + "; vehicle disarmed");
   return config_.clock == service::ClockMode::Lockstep ? run_lockstep() : run_realtime();
 }
 
 int PlantNode::run_lockstep() {
   std::vector<std::string> missing;
   spdlog::info("lockstep: waiting for {} peer(s) to be ready", config_.wait_for.size());
-  if (!peers_.wait_ready(config_.wait_for, std::chrono::milliseconds(static_cast<int64_t>(config_.start_timeout_s * 1000)), &missing)) {
+  if (!peers_.wait_ready(config_.wait_for,
+                         std::chrono::milliseconds(static_cast<int64_t>(config_.start_timeout_s * 1000)),
+                         &missing)) {
     if (dds::StopSignal::requested()) return 0;
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    throw std::runtime_error("lockstep: peers not ready after " + std::to_string(config_.start_timeout_s) + " s: " + list);
+    throw std::runtime_error("lockstep: peers not ready after " + std::to_string(config_.start_timeout_s) +
+                             " s: " + list);
   }
   const uint64_t steps = timing_.steps_for(config_.duration_s);
-  spdlog::info("lockstep: {} steps of {} ns ({} s simulated)", steps, timing_.attitude_period_ns, config_.duration_s);
+  spdlog::info("lockstep: {} steps of {} ns ({} s simulated)", steps, timing_.attitude_period_ns,
+               config_.duration_s);
   const auto wall_start = std::chrono::steady_clock::now();
   uint64_t last_report = 0;
   const uint64_t window = config_.end_ack_from.empty() ? 0 : config_.recorder_window_steps;
@@ -279,8 +295,10 @@ int PlantNode::run_lockstep() {
   if (!config_.end_ack_from.empty() && !wait_for_acks(steps, config_.end_ack_from)) return 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const auto& plant = vehicle_.plant();
-  spdlog::info("lockstep run finished: {} steps, {:.3f} s wall ({:.1f}x real time); {} touchdown(s), hardest {:.3f} m/s",
-               steps, wall, config_.duration_s / wall, plant.touchdowns(), plant.max_touchdown_speed_mps());
+  spdlog::info(
+      "lockstep run finished: {} steps, {:.3f} s wall ({:.1f}x real time); {} touchdown(s), hardest {:.3f} "
+      "m/s",
+      steps, wall, config_.duration_s / wall, plant.touchdowns(), plant.max_touchdown_speed_mps());
   health_.set(pf::msg::HEALTH_STOPPING, "run finished");
   return 0;
 }
@@ -299,13 +317,16 @@ int PlantNode::run_realtime() {
     next += period;
     const auto now = std::chrono::steady_clock::now();
     if (now > next + 10 * period) {
-      if (overruns++ % 100 == 0) spdlog::warn("realtime: step {} late by {} us (overrun #{})", k, std::chrono::duration_cast<std::chrono::microseconds>(now - next).count(), overruns);
+      if (overruns++ % 100 == 0)
+        spdlog::warn("realtime: step {} late by {} us (overrun #{})", k,
+                     std::chrono::duration_cast<std::chrono::microseconds>(now - next).count(), overruns);
       next = now;  // never try to catch up in a burst
     }
     if (dds::StopSignal::wait_for(next - std::chrono::steady_clock::now())) break;
   }
   const auto& plant = vehicle_.plant();
-  spdlog::info("realtime run finished: {} touchdown(s), hardest {:.3f} m/s", plant.touchdowns(), plant.max_touchdown_speed_mps());
+  spdlog::info("realtime run finished: {} touchdown(s), hardest {:.3f} m/s", plant.touchdowns(),
+               plant.max_touchdown_speed_mps());
   health_.set(pf::msg::HEALTH_STOPPING, "run finished");
   return 0;
 }

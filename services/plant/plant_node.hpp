@@ -69,7 +69,7 @@ class PlantNode {
 
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::optional<vehicle::Command> latest_command_;  // lockstep: handed to the vehicle by the loop
+  std::optional<vehicle::Command> latest_command_;             // lockstep: handed to the vehicle by the loop
   std::map<std::string, std::pair<uint64_t, uint64_t>> acks_;  // node -> (step, published_count)
 
   uint64_t imu_published_ = 0;

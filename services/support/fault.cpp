@@ -24,14 +24,16 @@ Fault parse_fault(const std::string& spec, std::initializer_list<const char*> ki
   } catch (const std::exception&) {
   }
   if (!std::isfinite(seconds) || seconds < 0.0 || seconds > 1e6) {
-    throw std::invalid_argument("--fault '" + spec + "': the time after '@' must be a number of seconds >= 0");
+    throw std::invalid_argument("--fault '" + spec +
+                                "': the time after '@' must be a number of seconds >= 0");
   }
   return {kind, static_cast<uint64_t>(std::llround(seconds * 1e9))};
 }
 
 Fault parse_lockstep_fault(const std::string& spec, bool lockstep, std::initializer_list<const char*> kinds) {
   if (!spec.empty() && !lockstep) {
-    throw std::invalid_argument("--fault '" + spec + "' works in lockstep only (its time is simulated time); "
+    throw std::invalid_argument("--fault '" + spec +
+                                "' works in lockstep only (its time is simulated time); "
                                 "in realtime, stop or kill the process instead");
   }
   return parse_fault(spec, kinds);

@@ -1,10 +1,9 @@
 // The realtime QoS family: what a vehicle expects (fresh data, no replay of old commands, a
 // command deadline), and readers for the recorder that still match it.
 #include <atomic>
-#include <thread>
-
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <thread>
 
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
@@ -30,7 +29,7 @@ TEST_F(DdsTest, RealtimeProfilesAreWhatAVehicleExpects) {
   auto* publisher = participant.native()->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   auto* subscriber = participant.native()->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   const Expected realtime[] = {
-      {kMocapPose, false, false, 1}, {kImu, false, false, 1},     {kSimTruth, false, false, 1},
+      {kMocapPose, false, false, 1},        {kImu, false, false, 1},    {kSimTruth, false, false, 1},
       {kControllerStatus, false, false, 1}, {kCommand, true, false, 1}, {kSetpoint, true, true, 1},
       {kVehicleStatus, true, true, 1},
   };
@@ -43,10 +42,12 @@ TEST_F(DdsTest, RealtimeProfilesAreWhatAVehicleExpects) {
               ReturnCode_t::RETCODE_OK);
     ASSERT_EQ(subscriber->get_datareader_qos_from_profile(qos_profile_name(e.topic, QosSet::Realtime), r),
               ReturnCode_t::RETCODE_OK);
-    ASSERT_EQ(subscriber->get_datareader_qos_from_profile(qos_profile_name(e.topic, QosSet::RealtimeRecorder), rec),
-              ReturnCode_t::RETCODE_OK);
+    ASSERT_EQ(
+        subscriber->get_datareader_qos_from_profile(qos_profile_name(e.topic, QosSet::RealtimeRecorder), rec),
+        ReturnCode_t::RETCODE_OK);
     const auto reliability = e.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
-    const auto durability = e.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+    const auto durability =
+        e.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
     EXPECT_EQ(w.reliability().kind, reliability);
     EXPECT_EQ(r.reliability().kind, reliability);
     EXPECT_EQ(rec.reliability().kind, reliability);
@@ -71,11 +72,12 @@ TEST_F(DdsTest, RealtimeWritersMatchVehicleAndRecorderReaders) {
   Participant participant(claim_domain(117), "pf-test-realtime-match");
   auto imu = participant.make_writer<pf::msg::ImuStatePubSubType>(kImu, QosSet::Realtime);
   auto command = participant.make_writer<pf::msg::ActuatorCommandPubSubType>(kCommand, QosSet::Realtime);
-  auto vehicle_imu = participant.make_reader<pf::msg::ImuStatePubSubType>(kImu, [](const auto&) {}, QosSet::Realtime);
-  auto recorder_imu =
-      participant.make_reader<pf::msg::ImuStatePubSubType>(kImu, [](const auto&) {}, QosSet::RealtimeRecorder);
-  auto recorder_command =
-      participant.make_reader<pf::msg::ActuatorCommandPubSubType>(kCommand, [](const auto&) {}, QosSet::RealtimeRecorder);
+  auto vehicle_imu = participant.make_reader<pf::msg::ImuStatePubSubType>(
+      kImu, [](const auto&) {}, QosSet::Realtime);
+  auto recorder_imu = participant.make_reader<pf::msg::ImuStatePubSubType>(
+      kImu, [](const auto&) {}, QosSet::RealtimeRecorder);
+  auto recorder_command = participant.make_reader<pf::msg::ActuatorCommandPubSubType>(
+      kCommand, [](const auto&) {}, QosSet::RealtimeRecorder);
   // A lockstep (reliable) reader cannot match a best-effort writer: why the recorder has its own family.
   auto lockstep_imu = participant.make_reader<pf::msg::ImuStatePubSubType>(kImu, [](const auto&) {});
   EXPECT_TRUE(imu.wait_for_matched(2, kGuard));

@@ -3,7 +3,9 @@
 // recording (RUN_DIR/logger/*.csv) and the plant's log, never on wall-clock timing.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <regex>
 
 #include "stack_harness.hpp"
@@ -14,10 +16,10 @@ using pf::report::CsvTable;
 
 namespace {
 
-constexpr double kFaultAt = 5.0;          // [s] simulated
-constexpr double kPosePeriod = 0.01;      // lab profile: position loop and mocap at 100 Hz
-constexpr double kImuPeriod = 0.002;      // attitude loop and plant at 500 Hz
-constexpr double kDescentSpeed = 0.3;     // services/controller defaults
+constexpr double kFaultAt = 5.0;           // [s] simulated
+constexpr double kPosePeriod = 0.01;       // lab profile: position loop and mocap at 100 Hz
+constexpr double kImuPeriod = 0.002;       // attitude loop and plant at 500 Hz
+constexpr double kDescentSpeed = 0.3;      // services/controller defaults
 constexpr double kCommandTimeout = 0.005;  // plant config below: 2.5 command periods
 constexpr uint8_t kFailsafe = 2, kFlying = 1;
 
@@ -36,7 +38,8 @@ Flight fly(const std::string& name, int domain, std::vector<std::string> vars) {
                                      ", disarm_after_stale_s: 0.5}\n");
   vars.push_back("plant_config=" + (dir / "plant.yaml").string());
   const auto launched = launch(source("tests/faults/hover_faults.yaml"), dir / "run", domain, vars);
-  EXPECT_EQ(launched.exit_code, 0) << read_file(dir / "run.launch.err") << read_file(dir / "run" / "plant.log");
+  EXPECT_EQ(launched.exit_code, 0) << read_file(dir / "run.launch.err")
+                                   << read_file(dir / "run" / "plant.log");
   auto load = [&](const char* file) { return CsvTable::load((dir / "run" / "logger" / file).string()); };
   return {dir / "run",
           load("pf_sim_truth.csv"),
@@ -50,24 +53,30 @@ Flight fly(const std::string& name, int domain, std::vector<std::string> vars) {
 }
 
 // Tilt of body z from world z [deg], from a (w, x, y, z) quaternion.
-double tilt_deg(double x, double y) { return std::acos(std::clamp(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0)) * 180.0 / M_PI; }
+double tilt_deg(double x, double y) {
+  return std::acos(std::clamp(1.0 - 2.0 * (x * x + y * y), -1.0, 1.0)) * 180.0 / M_PI;
+}
 
 // Stamp [s] of the first command the controller sent in this mode, at or after `from_s`.
 double first_command_in_mode(const CsvTable& command, uint8_t mode, double from_s) {
   const auto stamp = command.column("stamp_ns"), m = command.column("controller_mode");
   for (std::size_t i = 0; i < command.rows(); ++i) {
-    if (seconds(command.integer(i, stamp)) >= from_s && command.integer(i, m) == mode) return seconds(command.integer(i, stamp));
+    if (seconds(command.integer(i, stamp)) >= from_s && command.integer(i, m) == mode)
+      return seconds(command.integer(i, stamp));
   }
   return INFINITY;
 }
 
-double last_stamp(const CsvTable& t) { return t.rows() ? seconds(t.integer(t.rows() - 1, t.column("stamp_ns"))) : -1.0; }
+double last_stamp(const CsvTable& t) {
+  return t.rows() ? seconds(t.integer(t.rows() - 1, t.column("stamp_ns"))) : -1.0;
+}
 
 // Every touchdown speed the plant logged.
 std::vector<double> touchdowns(const std::string& plant_log) {
   std::vector<double> out;
   const std::regex line(R"(touchdown at t = ([0-9.]+) s, ([0-9.]+) m/s)");
-  for (auto it = std::sregex_iterator(plant_log.begin(), plant_log.end(), line); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(plant_log.begin(), plant_log.end(), line); it != std::sregex_iterator();
+       ++it) {
     out.push_back(std::stod((*it)[2]));
   }
   return out;
@@ -96,13 +105,16 @@ void expect_failsafe_descent(const Flight& f, const std::string& reason) {
   const auto mode = f.status.column("mode");
   const auto why = f.status.column("mode_reason");
   (void)why;
-  for (std::size_t i = 0; i < f.status.rows(); ++i) reason_recorded = reason_recorded || f.status.integer(i, mode) == kFailsafe;
+  for (std::size_t i = 0; i < f.status.rows(); ++i)
+    reason_recorded = reason_recorded || f.status.integer(i, mode) == kFailsafe;
   EXPECT_TRUE(reason_recorded) << "no FAILSAFE controller status recorded";
   const std::string status_text = read_file(f.run / "logger" / "pf_controller_status.csv");
-  EXPECT_NE(status_text.find(reason), std::string::npos) << "reason '" << reason << "' not in the recorded status";
+  EXPECT_NE(status_text.find(reason), std::string::npos)
+      << "reason '" << reason << "' not in the recorded status";
 
-  const auto stamp = f.truth.column("stamp_ns"), vz = f.truth.column("velocity_z"), z = f.truth.column("position_z"),
-             qx = f.truth.column("orientation_x"), qy = f.truth.column("orientation_y"), thrust = f.truth.column("thrust");
+  const auto stamp = f.truth.column("stamp_ns"), vz = f.truth.column("velocity_z"),
+             z = f.truth.column("position_z"), qx = f.truth.column("orientation_x"),
+             qy = f.truth.column("orientation_y"), thrust = f.truth.column("thrust");
   double worst_tilt = 0.0, fastest_descent = 0.0;
   for (std::size_t i = 0; i < f.truth.rows(); ++i) {
     if (seconds(f.truth.integer(i, stamp)) < kFaultAt) continue;
@@ -130,14 +142,60 @@ void expect_vehicle_cut(const Flight& f, double last_s) {
     const double t = seconds(f.truth.integer(i, stamp));
     if (t <= last_s) continue;
     if (f.truth.number(i, thrust) == 0.0 && first_zero == INFINITY) first_zero = t;
-    if (t >= cut_by) EXPECT_EQ(f.truth.number(i, thrust), 0.0) << "thrust at t = " << t;
+    if (t >= cut_by) {
+      EXPECT_EQ(f.truth.number(i, thrust), 0.0) << "thrust at t = " << t;
+    }
   }
-  EXPECT_LE(first_zero - last_s, 3 * kImuPeriod + kImuPeriod + 1e-9) << "cut " << first_zero - last_s << " s after the last command";
+  EXPECT_LE(first_zero - last_s, 3 * kImuPeriod + kImuPeriod + 1e-9)
+      << "cut " << first_zero - last_s << " s after the last command";
   const std::string vehicle_text = read_file(f.run / "logger" / "pf_vehicle_status.csv");
   EXPECT_NE(vehicle_text.find("motors cut"), std::string::npos);
   EXPECT_NE(vehicle_text.find("disarmed, a new ARM is needed"), std::string::npos);
-  EXPECT_EQ(f.vehicle.integer(f.vehicle.rows() - 1, f.vehicle.column("arming")), 0u) << "still armed at the end";
-  EXPECT_EQ(f.truth.number(f.truth.rows() - 1, f.truth.column("position_z")), 0.0) << "fell, so ends on the ground";
+  EXPECT_EQ(f.vehicle.integer(f.vehicle.rows() - 1, f.vehicle.column("arming")), 0u)
+      << "still armed at the end";
+  EXPECT_EQ(f.truth.number(f.truth.rows() - 1, f.truth.column("position_z")), 0.0)
+      << "fell, so ends on the ground";
+}
+
+// ControllerStatus.attitude_error is 2 ln(q (x) q_d*) of its step: recomputed here from the
+// recorded IMU attitude of the same stamp and the status's own q_desired (short way: w >= 0).
+void expect_attitude_error_is_two_ln(const Flight& f) {
+  std::map<uint64_t, std::array<double, 4>> imu_q;
+  const auto is = f.imu.column("stamp_ns");
+  const char* q_names[] = {"orientation_w", "orientation_x", "orientation_y", "orientation_z"};
+  for (std::size_t i = 0; i < f.imu.rows(); ++i) {
+    std::array<double, 4> q;
+    for (int k = 0; k < 4; ++k) q[k] = f.imu.number(i, f.imu.column(q_names[k]));
+    imu_q[f.imu.integer(i, is)] = q;
+  }
+  const auto ss = f.status.column("stamp_ns");
+  const char* qd_names[] = {"q_desired_w", "q_desired_x", "q_desired_y", "q_desired_z"};
+  const char* e_names[] = {"attitude_error_x", "attitude_error_y", "attitude_error_z"};
+  std::size_t compared = 0;
+  double largest = 0.0;
+  for (std::size_t i = 0; i < f.status.rows(); ++i) {
+    const auto it = imu_q.find(f.status.integer(i, ss));
+    if (it == imu_q.end() || f.status.integer(i, f.status.column("mode")) != kFlying) continue;
+    const auto& q = it->second;
+    double d[4];
+    for (int k = 0; k < 4; ++k) d[k] = f.status.number(i, f.status.column(qd_names[k]));
+    // q (x) conj(d), Hamilton, scalar first.
+    double w = q[0] * d[0] + q[1] * d[1] + q[2] * d[2] + q[3] * d[3];
+    double x = -q[0] * d[1] + q[1] * d[0] - q[2] * d[3] + q[3] * d[2];
+    double y = -q[0] * d[2] + q[1] * d[3] + q[2] * d[0] - q[3] * d[1];
+    double z = -q[0] * d[3] - q[1] * d[2] + q[2] * d[1] + q[3] * d[0];
+    if (w < 0) w = -w, x = -x, y = -y, z = -z;
+    const double n = std::sqrt(x * x + y * y + z * z);
+    const double scale = n > 0 ? 2.0 * std::atan2(n, w) / n : 2.0;
+    const double expected[3] = {scale * x, scale * y, scale * z};
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(f.status.number(i, f.status.column(e_names[k])), expected[k], 1e-9) << "status row " << i;
+      largest = std::max(largest, std::abs(expected[k]));
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 500u);
+  EXPECT_GT(largest, 1e-3) << "a flight whose attitude error is never visible cannot test it";
 }
 
 }  // namespace
@@ -173,7 +231,8 @@ TEST(FaultLockstep, ImuStreamStopsNoMoreCommandsAndTheVehicleCuts) {
   for (std::size_t i = 0; i < f.status.rows() && detected == INFINITY; ++i) {
     if (f.status.integer(i, mode) == kFailsafe) detected = seconds(f.status.integer(i, stamp));
   }
-  EXPECT_LE(detected - last_imu, 3 * kImuPeriod + 1e-9) << "detected " << detected - last_imu << " s after the last IMU sample";
+  EXPECT_LE(detected - last_imu, 3 * kImuPeriod + 1e-9)
+      << "detected " << detected - last_imu << " s after the last IMU sample";
   EXPECT_NE(read_file(f.run / "logger" / "pf_controller_status.csv").find("IMU lost"), std::string::npos);
   expect_vehicle_cut(f, last_stamp(f.command));
 }
@@ -187,20 +246,29 @@ TEST(FaultLockstep, CommandStreamStopsAndTheVehicleCuts) {
   expect_vehicle_cut(f, last_command);
 }
 
+// The square, so the attitude loop has work to do: the set-point source stops at 7 s, after the
+// second corner; the vehicle holds that corner.
 TEST(FaultLockstep, SetpointsStopTheLastOneHolds) {
-  const Flight f = fly("setpoint-stop", 181, {"setpoint_fault=stop@3"});
+  const Flight f = fly("setpoint-stop", 181, {"setpoint_fault=stop@7", "mission=square"});
   const double last_setpoint = last_stamp(f.setpoint);
-  EXPECT_LT(last_setpoint, 3.0);
+  EXPECT_LT(last_setpoint, 7.0);
+  EXPECT_GE(last_setpoint, 5.0);
   const auto stamp = f.status.column("stamp_ns"), mode = f.status.column("mode");
   for (std::size_t i = 0; i < f.status.rows(); ++i) {
-    if (seconds(f.status.integer(i, stamp)) > 0.1) EXPECT_EQ(f.status.integer(i, mode), kFlying) << "row " << i;
+    if (seconds(f.status.integer(i, stamp)) > 0.1) {
+      EXPECT_EQ(f.status.integer(i, mode), kFlying) << "row " << i;
+    }
   }
-  // Detected once older than the 2.5 s limit: within 3 periods of the 1 Hz re-send.
   const std::string text = read_file(f.run / "logger" / "pf_controller_status.csv");
   EXPECT_NE(text.find("set-point stale"), std::string::npos);
-  const auto z = f.truth.column("position_z");
-  EXPECT_NEAR(f.truth.number(f.truth.rows() - 1, z), 1.0, 0.02) << "the last set-point holds";
+  const auto x = f.truth.column("position_x"), y = f.truth.column("position_y"),
+             z = f.truth.column("position_z");
+  const std::size_t end = f.truth.rows() - 1;
+  EXPECT_NEAR(f.truth.number(end, x), 1.0, 0.02) << "the last set-point (1, 0, 1) holds";
+  EXPECT_NEAR(f.truth.number(end, y), 0.0, 0.02);
+  EXPECT_NEAR(f.truth.number(end, z), 1.0, 0.02);
   EXPECT_TRUE(touchdowns(f.plant_log).empty());
+  expect_attitude_error_is_two_ln(f);
 }
 
 // Determinism: the same seed (noise on, a frozen pose, a descent) gives the same recording, topic

@@ -10,6 +10,7 @@ vars:
   plant_fault: ""
   controller_fault: ""
   setpoint_fault: ""
+  mission: hover
   plant_config: ""
 processes:
   - name: logger
@@ -23,7 +24,7 @@ processes:
     args: ["--clock", "lockstep", "--profile", "lab", "--noise", "${noise}", "--seed", "${seed}", "--fault", "${mocap_fault}"]
   - name: setpoint
     exec: pf-setpoint
-    args: ["--clock", "lockstep", "--mission", "hover", "--fault", "${setpoint_fault}"]
+    args: ["--clock", "lockstep", "--mission", "${mission}", "--fault", "${setpoint_fault}"]
   - name: plant
     exec: pf-plant
     config: ${plant_config}

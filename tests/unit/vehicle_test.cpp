@@ -1,9 +1,9 @@
+#include "vehicle/vehicle.hpp"
+
 #include <gtest/gtest.h>
 
 #include <limits>
 #include <vector>
-
-#include "vehicle/vehicle.hpp"
 
 using namespace pf::vehicle;
 using Eigen::Vector3d;
@@ -198,7 +198,8 @@ TEST(VehicleBase, KillCutsAtOnceAndLatchesUntilDisarmThenArm) {
   v.submit(ready_command(3 * kMs), 3 * kMs);
   EXPECT_TRUE(v.control(ControlAction::Arm, "ops", 3 * kMs).accepted);
   EXPECT_EQ(v.submit(ready_command(4 * kMs), 4 * kMs), Verdict::Applied);
-  EXPECT_EQ(v.arming_changes, (std::vector<Arming>{Arming::Armed, Arming::Killed, Arming::Disarmed, Arming::Armed}));
+  EXPECT_EQ(v.arming_changes,
+            (std::vector<Arming>{Arming::Armed, Arming::Killed, Arming::Disarmed, Arming::Armed}));
 }
 
 TEST(VehicleBase, DisarmStopsTheMotors) {
@@ -215,6 +216,7 @@ TEST(VehicleBase, StatusVersionChangesOncePerKindOfRefusal) {
   MockBackend v(config());
   arm(v, 100 * kMs);
   const uint64_t before = v.status(100 * kMs).version;
-  for (int i = 0; i < 50; ++i) v.submit(ready_command(static_cast<uint64_t>(i) * kMs), 100 * kMs);  // all stale, ages differ
+  for (int i = 0; i < 50; ++i)
+    v.submit(ready_command(static_cast<uint64_t>(i) * kMs), 100 * kMs);  // all stale, ages differ
   EXPECT_EQ(v.status(100 * kMs).version, before + 1);
 }

@@ -130,7 +130,8 @@ TEST(VehicleCtlJudge, ArmIsConfirmedByArmedAndRefusedByANewRefusal) {
 }
 
 TEST(VehicleCtlJudge, ARefusalLikeTheOneBeforeCountsOnlyAfterTheGrace) {
-  const auto before = status(pf::msg::ARMING_DISARMED, "ARM from op refused: no command from the controller yet");
+  const auto before =
+      status(pf::msg::ARMING_DISARMED, "ARM from op refused: no command from the controller yet");
   const Judge judge(Action::Arm, before);
   EXPECT_EQ(judge.judge(before, 0.0), Outcome::Pending);
   EXPECT_EQ(judge.judge(before, kRepeatedRefusalGraceS), Outcome::Refused);
@@ -240,12 +241,13 @@ TEST(VehicleCtlStatus, PrintsBothStatusesOrSaysWhichIsMissing) {
   const auto s = published(v, 12 * kMs);
   const auto c = controller(pf::msg::MODE_FLYING, true, "");
   const std::string text = status_text(1, s, c);
-  for (const std::string part : {"vehicle 1: armed, motors on, commands fresh yes, armable no",
-                                 "reason: armed: applying commands", "last control from: pf-launch",
-                                 "1 accepted, 1 refused", "controller: FLYING, inputs fresh yes"}) {
+  for (const std::string part :
+       {"vehicle 1: armed, motors on, commands fresh yes, armable no", "reason: armed: applying commands",
+        "last control from: pf-launch", "1 accepted, 1 refused", "controller: FLYING, inputs fresh yes"}) {
     EXPECT_NE(text.find(part), std::string::npos) << part << " in\n" << text;
   }
-  EXPECT_NE(status_text(1, s, std::nullopt).find("controller: no pf/controller/status heard"), std::string::npos);
+  EXPECT_NE(status_text(1, s, std::nullopt).find("controller: no pf/controller/status heard"),
+            std::string::npos);
   EXPECT_NE(status_text(2, std::nullopt, c).find("vehicle 2: no pf/vehicle/status heard"), std::string::npos);
 
   const auto json = status_json(1, s, c);

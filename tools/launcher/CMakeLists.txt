@@ -14,3 +14,5 @@ target_link_libraries(pf_launch_core
 
 add_executable(pf-launch main.cpp)
 target_link_libraries(pf-launch PRIVATE pf_launch_core CLI11::CLI11 spdlog::spdlog pf_warnings)
+# A launch file's `arm:` runs pf-vehicle-ctl from pf-launch's own directory: build it alongside.
+add_dependencies(pf-launch pf-vehicle-ctl)

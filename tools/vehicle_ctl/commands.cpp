@@ -136,7 +136,8 @@ int run_status(const Options& o) {
     const bool heard = link.wait_vehicle(start + seconds(o.timeout_s));
     if (heard) {
       const auto grace_end = Clock::now() + kControllerGrace;
-      for (auto snap = link.snapshot(); !snap.controller && Clock::now() < grace_end && !pf::dds::StopSignal::requested();
+      for (auto snap = link.snapshot();
+           !snap.controller && Clock::now() < grace_end && !pf::dds::StopSignal::requested();
            snap = link.snapshot()) {
         link.wait_update(snap.updates, grace_end);
       }

@@ -28,7 +28,8 @@ EXIT STATUS
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "pf-vehicle-ctl: arm, disarm or kill a vehicle and show its status (the vehicle decides; this tool asks\n"
+      "pf-vehicle-ctl: arm, disarm or kill a vehicle and show its status (the vehicle decides; this tool "
+      "asks\n"
       "and reports the vehicle's answer)"};
   app.footer(kFooter);
   app.require_subcommand(1);
@@ -48,7 +49,8 @@ int main(int argc, char** argv) {
                  "Who asks, as the vehicle logs and reports it (at most 64 characters; default\n"
                  "pf-vehicle-ctl@$USER, or pf-vehicle-ctl@pid-PID without USER)")
       ->type_name("NAME");
-  app.add_option("--timeout", options.timeout_s, "Seconds to wait for the vehicle's answer (and to hear it at all)")
+  app.add_option("--timeout", options.timeout_s,
+                 "Seconds to wait for the vehicle's answer (and to hear it at all)")
       ->type_name("S")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -64,15 +66,17 @@ int main(int argc, char** argv) {
          "--wait-ready", [&](const double& s) { options.wait_ready_s = s; },
          "Seconds to wait for the vehicle to become armable before sending ARM")
       ->check(CLI::NonNegativeNumber);
-  app.add_subcommand("disarm",
-                     "Send DISARM (motors off; also clears a KILL), wait for the vehicle status to say disarmed");
-  app.add_subcommand("kill",
-                     "Send KILL (motors off at once, latched until DISARM then ARM), wait for the vehicle status\n"
-                     "to say killed. KILL is sent even when no vehicle status is heard, and repeated until confirmed.");
+  app.add_subcommand(
+      "disarm", "Send DISARM (motors off; also clears a KILL), wait for the vehicle status to say disarmed");
+  app.add_subcommand(
+      "kill",
+      "Send KILL (motors off at once, latched until DISARM then ARM), wait for the vehicle status\n"
+      "to say killed. KILL is sent even when no vehicle status is heard, and repeated until confirmed.");
   auto* status = app.add_subcommand(
       "status",
       "Print the latest vehicle status (arming, motors, command freshness, armable, counters, reason, last\n"
-      "sender) and controller status (mode, inputs fresh, reason). --watch: on every change and once a second\n"
+      "sender) and controller status (mode, inputs fresh, reason). --watch: on every change and once a "
+      "second\n"
       "until Ctrl-C.");
   status->add_flag("--watch", options.watch, "Keep printing until Ctrl-C");
 

@@ -27,60 +27,81 @@ std::optional<Action> parse_action(std::string_view subcommand) {
 
 const char* action_name(Action action) {
   switch (action) {
-    case Action::Arm: return "arm";
-    case Action::Disarm: return "disarm";
-    case Action::Kill: return "kill";
+    case Action::Arm:
+      return "arm";
+    case Action::Disarm:
+      return "disarm";
+    case Action::Kill:
+      return "kill";
   }
   return "?";
 }
 
 const char* control_name(Action action) {
   switch (action) {
-    case Action::Arm: return "ARM";
-    case Action::Disarm: return "DISARM";
-    case Action::Kill: return "KILL";
+    case Action::Arm:
+      return "ARM";
+    case Action::Disarm:
+      return "DISARM";
+    case Action::Kill:
+      return "KILL";
   }
   return "?";
 }
 
 uint8_t control_code(Action action) {
   switch (action) {
-    case Action::Arm: return pf::msg::CONTROL_ARM;
-    case Action::Disarm: return pf::msg::CONTROL_DISARM;
-    case Action::Kill: return pf::msg::CONTROL_KILL;
+    case Action::Arm:
+      return pf::msg::CONTROL_ARM;
+    case Action::Disarm:
+      return pf::msg::CONTROL_DISARM;
+    case Action::Kill:
+      return pf::msg::CONTROL_KILL;
   }
   return pf::msg::CONTROL_KILL;
 }
 
 uint8_t wanted_arming(Action action) {
   switch (action) {
-    case Action::Arm: return pf::msg::ARMING_ARMED;
-    case Action::Disarm: return pf::msg::ARMING_DISARMED;
-    case Action::Kill: return pf::msg::ARMING_KILLED;
+    case Action::Arm:
+      return pf::msg::ARMING_ARMED;
+    case Action::Disarm:
+      return pf::msg::ARMING_DISARMED;
+    case Action::Kill:
+      return pf::msg::ARMING_KILLED;
   }
   return pf::msg::ARMING_KILLED;
 }
 
 const char* arming_name(uint8_t arming) {
   switch (arming) {
-    case pf::msg::ARMING_DISARMED: return "disarmed";
-    case pf::msg::ARMING_ARMED: return "armed";
-    case pf::msg::ARMING_KILLED: return "killed";
-    default: return "unknown";
+    case pf::msg::ARMING_DISARMED:
+      return "disarmed";
+    case pf::msg::ARMING_ARMED:
+      return "armed";
+    case pf::msg::ARMING_KILLED:
+      return "killed";
+    default:
+      return "unknown";
   }
 }
 
 const char* mode_name(uint8_t mode) {
   switch (mode) {
-    case pf::msg::MODE_IDLE: return "IDLE";
-    case pf::msg::MODE_FLYING: return "FLYING";
-    case pf::msg::MODE_FAILSAFE: return "FAILSAFE";
-    default: return "UNKNOWN";
+    case pf::msg::MODE_IDLE:
+      return "IDLE";
+    case pf::msg::MODE_FLYING:
+      return "FLYING";
+    case pf::msg::MODE_FAILSAFE:
+      return "FAILSAFE";
+    default:
+      return "UNKNOWN";
   }
 }
 
 std::string default_sender(const char* user, long pid) {
-  const std::string who = (user != nullptr && *user != '\0') ? std::string(user) : "pid-" + std::to_string(pid);
+  const std::string who =
+      (user != nullptr && *user != '\0') ? std::string(user) : "pid-" + std::to_string(pid);
   return ("pf-vehicle-ctl@" + who).substr(0, kSenderBound);
 }
 
@@ -113,9 +134,12 @@ namespace {
 
 const char* result_name(const ControlReport& r) {
   switch (r.outcome) {
-    case Outcome::Confirmed: return arming_name(wanted_arming(r.action));
-    case Outcome::Refused: return "refused";
-    case Outcome::Pending: break;
+    case Outcome::Confirmed:
+      return arming_name(wanted_arming(r.action));
+    case Outcome::Refused:
+      return "refused";
+    case Outcome::Pending:
+      break;
   }
   if (r.interrupted) return "interrupted";
   if (!r.latest) return r.sent ? "not-confirmed" : "no-vehicle";
@@ -128,9 +152,12 @@ std::string report_text(const ControlReport& r) {
   const std::string control = control_name(r.action);
   const std::string vehicle = "vehicle " + std::to_string(r.vehicle);
   switch (r.outcome) {
-    case Outcome::Confirmed: return arming_name(wanted_arming(r.action));
-    case Outcome::Refused: return vehicle + ": " + r.latest->reason().to_string();
-    case Outcome::Pending: break;
+    case Outcome::Confirmed:
+      return arming_name(wanted_arming(r.action));
+    case Outcome::Refused:
+      return vehicle + ": " + r.latest->reason().to_string();
+    case Outcome::Pending:
+      break;
   }
   if (r.interrupted) {
     return r.sent ? control + " sent, interrupted before " + vehicle + " confirmed it"

@@ -54,10 +54,10 @@ struct ControlReport {
   uint32_t vehicle = 1;
   uint32_t domain = 0;
   double timeout_s = 5.0;
-  bool sent = false;              // the control was written at least once
-  bool reader_matched = false;    // some reader of pf/vehicle/control had matched when it was
-  bool interrupted = false;       // Ctrl-C / SIGTERM before an answer
-  Outcome outcome = Outcome::Pending;  // Pending at the end: not confirmed in time
+  bool sent = false;                             // the control was written at least once
+  bool reader_matched = false;                   // some reader of pf/vehicle/control had matched when it was
+  bool interrupted = false;                      // Ctrl-C / SIGTERM before an answer
+  Outcome outcome = Outcome::Pending;            // Pending at the end: not confirmed in time
   std::optional<pf::msg::VehicleStatus> latest;  // the latest vehicle status heard
 };
 
