@@ -3,8 +3,8 @@ profile: lab
 clock: lockstep
 arm_at_start: true            # lockstep: armed the first time its inputs are ready (deterministic)
 failsafe:
-  pose_timeout_s: 0           # 0: 2.5 position-loop periods of the profile (lab: 25 ms)
-  imu_timeout_s: 0            # 0: 2.5 attitude-loop periods (lab: 5 ms)
+  pose_timeout_s: 0           # 0: lockstep 2.5 position-loop periods (lab: 25 ms), realtime 0.1 s
+  imu_timeout_s: 0            # 0: lockstep 2.5 attitude-loop periods (lab: 5 ms), realtime 0.05 s
   setpoint_timeout_s: 2.5     # set-point sources re-send every 1 s; after this the last one holds
   detect_frozen_pose: true    # a pose bit-identical to the previous one is not fresh while flying
   descent_speed_mps: 0.3      # pose lost: level descent at this speed on a dead-reckoned height

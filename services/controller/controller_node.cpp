@@ -24,6 +24,17 @@ const char* mode_name(Mode m) {
 }
 }  // namespace
 
+FailsafeConfig with_clock_defaults(FailsafeConfig f, bool lockstep) {
+  // Lockstep ages are simulated time: 2.5 periods (the core's default) never fire falsely. On a
+  // real scheduler a loaded machine stalls a process for tens of milliseconds (measured here:
+  // plant steps 22 ms late), and a false IMU loss cuts the thrust, so realtime keeps a margin.
+  if (!lockstep) {
+    if (f.pose_timeout_s == 0) f.pose_timeout_s = kRealtimePoseTimeoutS;
+    if (f.imu_timeout_s == 0) f.imu_timeout_s = kRealtimeImuTimeoutS;
+  }
+  return f;
+}
+
 ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle,
                                const control::ControllerProfile& profile, const ControllerNodeConfig& config,
                                dds::HealthPublisher& health)
@@ -31,7 +42,7 @@ ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle,
       config_(config),
       lockstep_(config.clock == service::ClockMode::Lockstep),
       fault_(service::parse_lockstep_fault(config.fault, lockstep_, {"stop"})),
-      core_(profile, config.failsafe),
+      core_(profile, with_clock_defaults(config.failsafe, lockstep_)),
       health_(health) {
   const auto qos = lockstep_ ? dds::QosSet::Lockstep : dds::QosSet::Realtime;
   core_.set_arm_when_ready(lockstep_ && config_.arm_at_start);
@@ -227,7 +238,9 @@ int ControllerNode::run() {
   auto next_check = std::chrono::steady_clock::now();
   while (!dds::StopSignal::requested()) {
     auto event = events_.pop(lockstep_ ? std::chrono::milliseconds(200) : kCheckPeriod);
-    if (!lockstep_ && std::chrono::steady_clock::now() >= next_check) {
+    // Only with the queue drained: after this process was descheduled, samples already waiting
+    // must refresh the ages before the watchdog judges them.
+    if (!lockstep_ && !event && std::chrono::steady_clock::now() >= next_check) {
       check(service::monotonic_ns());
       next_check = std::chrono::steady_clock::now() + kCheckPeriod;
     }

@@ -22,6 +22,11 @@ struct ControllerNodeConfig {
   std::string fault;         // --fault stop@SECONDS (lockstep tests): no command from then on
 };
 
+// Realtime defaults of the watchdog when the config leaves a timeout at 0 (lockstep: 2.5 periods).
+inline constexpr double kRealtimePoseTimeoutS = 0.1;
+inline constexpr double kRealtimeImuTimeoutS = 0.05;
+FailsafeConfig with_clock_defaults(FailsafeConfig failsafe, bool lockstep);
+
 class ControllerNode {
  public:
   ControllerNode(dds::Participant& participant, uint32_t vehicle, const control::ControllerProfile& profile,

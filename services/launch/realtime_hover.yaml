@@ -8,6 +8,8 @@ vars:
   profile: lab
   duration: "12"
   mission: hover
+# The realtime vehicle rests until an ARM: pf-vehicle-ctl arms it once it is ready (RUN_DIR/arm.log).
+arm: {when: ready, timeout_s: 30}
 processes:
   - name: logger
     exec: pf-logger

@@ -6,6 +6,8 @@ vehicle: 1
 vars:
   profile: lab
   duration: "8"
+# The realtime vehicle rests until an ARM: pf-vehicle-ctl arms it once it is ready (RUN_DIR/arm.log).
+arm: {when: ready, timeout_s: 30}
 processes:
   - name: controller
     exec: pf-controller

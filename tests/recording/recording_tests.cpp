@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "csv_table.hpp"
+#include "dds/topics.hpp"
 #include "stack_harness.hpp"
 
 extern char** environ;
@@ -248,7 +249,8 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
 TEST(Recording, KilledLoggerIsSalvagedAndRecovered) {
   const fs::path dir = fresh_dir("killed");
   const fs::path recording = dir / "killed.mcap";
-  const pid_t logger = spawn({bin("pf-logger"), "--domain", "143", "--format", "mcap", "--mcap", recording.string(),
+  const pid_t logger = spawn({bin("pf-logger"), "--domain", "143", "--clock", "realtime", "--format", "mcap", "--mcap",
+                              recording.string(),
                               "--out", (dir / "logger").string(), "--chunk-size", "4096"},
                              dir / "logger.log");
   ASSERT_GT(logger, 0);
@@ -259,8 +261,8 @@ TEST(Recording, KilledLoggerIsSalvagedAndRecovered) {
     flight_done = true;
   });
   // Kill once several chunks are on disk (or the flight ended): a state, not a time. The file
-  // starts with ten schemas, each the whole IDL text.
-  const auto data_start = 10 * fs::file_size(source("idl/passiflight.idl"));
+  // starts with one schema per topic, each the whole IDL text.
+  const auto data_start = std::size(pf::dds::kAllTopics) * fs::file_size(source("idl/passiflight.idl"));
   std::error_code error;
   while (!flight_done && (fs::file_size(recording, error) < data_start + 40'000 || error)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
