@@ -135,9 +135,14 @@ class Walker {
         }
         visitor_.on_message_index(parse_message_index_channel(r), offset, kRecordPrefixSize + length);
         break;
+      case kMetadata: {
+        Metadata m = parse_metadata(r);
+        MetadataIndex index{offset, kRecordPrefixSize + length, m.name};
+        visitor_.on_metadata(m, index);
+        break;
+      }
       case kAttachment:
-      case kMetadata:
-        break;  // valid data records that carry nothing we read
+        break;  // a valid data record that carries nothing we read
       case kFooter:
       case kChunkIndex:
       case kAttachmentIndex:

@@ -20,6 +20,8 @@ class DataVisitor {
   virtual void on_chunk(const ChunkIndex& /*index*/) {}
   virtual void on_message(const MessageView&) {}
   virtual void on_message_index(uint16_t /*channel*/, uint64_t /*offset*/, uint64_t /*record_length*/) {}
+  // `index` locates the record in the file, as a Metadata Index in the summary would.
+  virtual void on_metadata(const Metadata& /*metadata*/, const MetadataIndex& /*index*/) {}
 };
 
 struct WalkProgress {

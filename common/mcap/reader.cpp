@@ -22,7 +22,7 @@ std::string hex32(uint32_t v) {
 // Rebuilds summary information from a linear scan (files written without a summary).
 class SummaryBuilder : public DataVisitor {
  public:
-  explicit SummaryBuilder(Summary& s) : s_(s) {}
+  SummaryBuilder(Summary& s, std::vector<Metadata>& records) : s_(s), records_(records) {}
   void on_header(const Header& h) override {
     s_.profile = h.profile;
     s_.library = h.library;
@@ -47,10 +47,25 @@ class SummaryBuilder : public DataVisitor {
     last.message_index_offsets[channel] = offset;
     last.message_index_length += length;
   }
+  void on_metadata(const Metadata& metadata, const MetadataIndex& index) override {
+    s_.metadata_indexes.push_back(index);
+    records_.push_back(metadata);
+  }
 
  private:
   Summary& s_;
+  std::vector<Metadata>& records_;
   bool after_chunk_ = false;
+};
+
+// Only the Metadata records, for a summary that does not index all of them.
+class MetadataCollector : public DataVisitor {
+ public:
+  explicit MetadataCollector(std::vector<Metadata>& records) : records_(records) {}
+  void on_metadata(const Metadata& metadata, const MetadataIndex&) override { records_.push_back(metadata); }
+
+ private:
+  std::vector<Metadata>& records_;
 };
 
 class MessageForwarder : public DataVisitor {
@@ -72,9 +87,21 @@ const Summary& Reader::summary() const {
   return summary_;
 }
 
+const std::map<std::string, std::map<std::string, std::string>>& Reader::metadata() const {
+  if (!file_) throw std::logic_error("mcap::Reader::metadata called before open");
+  return metadata_;
+}
+
+const std::vector<Metadata>& Reader::metadata_records() const {
+  if (!file_) throw std::logic_error("mcap::Reader::metadata_records called before open");
+  return metadata_records_;
+}
+
 void Reader::open(const std::filesystem::path& path) {
   file_.reset();
   summary_ = {};
+  metadata_records_.clear();
+  metadata_.clear();
   auto file = std::make_unique<RandomAccessFile>(path);
   const uint64_t size = file->size();
 
@@ -119,7 +146,15 @@ void Reader::open(const std::filesystem::path& path) {
   summary_.library = header.library;
   try {
     read_summary(footer_offset, header_end, footer.summary_start, footer.summary_offset_start, footer.summary_crc);
-    if (!summary_.has_summary) rebuild_summary();
+    if (summary_.has_summary) {
+      read_indexed_metadata();
+    } else {
+      rebuild_summary();
+    }
+    for (const auto& record : metadata_records_) {
+      auto& merged = metadata_[record.name];
+      for (const auto& [key, value] : record.metadata) merged[key] = value;
+    }
   } catch (...) {
     file_.reset();
     throw;
@@ -196,6 +231,16 @@ void Reader::read_summary(uint64_t footer_offset, uint64_t header_end, uint64_t 
         summary_.chunk_indexes.push_back(std::move(c));
         break;
       }
+      case kMetadataIndex: {
+        MetadataIndex m = parse_metadata_index(r);
+        if (m.offset < header_end || m.length < kRecordPrefixSize || m.offset > data_limit_ ||
+            m.length > data_limit_ - m.offset) {
+          throw FormatError(at, "metadata index \"" + m.name + "\" points at [" + std::to_string(m.offset) + ", +" +
+                                    std::to_string(m.length) + ") outside the data section");
+        }
+        summary_.metadata_indexes.push_back(std::move(m));
+        break;
+      }
       case kHeader:
       case kFooter:
       case kDataEnd:
@@ -234,7 +279,7 @@ void Reader::read_summary(uint64_t footer_offset, uint64_t header_end, uint64_t 
 }
 
 void Reader::rebuild_summary() {
-  SummaryBuilder builder(summary_);
+  SummaryBuilder builder(summary_, metadata_records_);
   WalkProgress progress;
   walk_data_section(*file_, data_limit_, builder, progress);
   if (!progress.data_end_found) throw FormatError(progress.record_offset, "data section ends without a DataEnd record");
@@ -242,6 +287,44 @@ void Reader::rebuild_summary() {
   st.schema_count = static_cast<uint16_t>(summary_.schemas.size());
   st.channel_count = static_cast<uint32_t>(summary_.channels.size());
   st.chunk_count = static_cast<uint32_t>(summary_.chunk_indexes.size());
+  st.metadata_count = static_cast<uint32_t>(metadata_records_.size());
+}
+
+void Reader::read_indexed_metadata() {
+  for (const auto& index : summary_.metadata_indexes) {
+    const Bytes record = file_->read(index.offset, index.length, "metadata record");
+    ByteReader pr(std::span<const std::byte>(record).first(kRecordPrefixSize), index.offset, "metadata record");
+    const uint8_t opcode = pr.u8("opcode");
+    if (opcode != kMetadata) {
+      throw FormatError(index.offset, "metadata index \"" + index.name + "\" points at a " + opcode_name(opcode) +
+                                          " record, not a metadata record");
+    }
+    const uint64_t length = pr.u64("length");
+    if (length != index.length - kRecordPrefixSize) {
+      throw FormatError(index.offset, "metadata record length " + std::to_string(length) + " disagrees with its index (" +
+                                          std::to_string(index.length - kRecordPrefixSize) + ")");
+    }
+    ByteReader r(std::span<const std::byte>(record).subspan(kRecordPrefixSize), index.offset + kRecordPrefixSize,
+                 "metadata record");
+    Metadata m = parse_metadata(r);
+    if (m.name != index.name) {
+      throw FormatError(index.offset, "metadata record \"" + m.name + "\" is indexed as \"" + index.name + "\"");
+    }
+    metadata_records_.push_back(std::move(m));
+  }
+  // Metadata Index records are optional; a writer that counted more metadata than it indexed
+  // leaves the rest to be found in the data section.
+  if (summary_.has_statistics_record && summary_.statistics.metadata_count > summary_.metadata_indexes.size()) {
+    scan_metadata();
+  }
+}
+
+void Reader::scan_metadata() {
+  metadata_records_.clear();
+  MetadataCollector collector(metadata_records_);
+  WalkProgress progress;
+  walk_data_section(*file_, data_limit_, collector, progress);
+  if (!progress.data_end_found) throw FormatError(progress.record_offset, "data section ends without a DataEnd record");
 }
 
 void Reader::for_each_message(const MessageCallback& callback) const {

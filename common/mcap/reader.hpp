@@ -3,7 +3,10 @@
 // ("offset N: problem"). Also salvage of files that lack a summary/footer.
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "mcap/types.hpp"
 #include "mcap/writer.hpp"
@@ -15,6 +18,7 @@ class RandomAccessFile;
 }
 
 using MessageCallback = std::function<void(const MessageView&)>;
+using MetadataCallback = std::function<void(const Metadata&)>;
 
 class Reader {
  public:
@@ -28,6 +32,13 @@ class Reader {
   // std::runtime_error if the file cannot be read at all.
   void open(const std::filesystem::path& path);
   const Summary& summary() const;
+  // The Metadata records, name -> entries; a name that occurs more than once (the spec allows
+  // it) merges its records in file order, a later value replacing an earlier one of its key.
+  // Read at open(): through the summary's Metadata Index records, or found by the scan of a
+  // file without summary.
+  const std::map<std::string, std::map<std::string, std::string>>& metadata() const;
+  // The same records one by one, in file order.
+  const std::vector<Metadata>& metadata_records() const;
   // Every message in file order. Verifies chunk CRCs, decompression and the data section CRC
   // (the latter is only known at the end, so a FormatError can follow some delivered messages).
   void for_each_message(const MessageCallback& callback) const;
@@ -36,17 +47,23 @@ class Reader {
   void read_summary(uint64_t footer_offset, uint64_t header_end, uint64_t summary_start,
                     uint64_t summary_offset_start, uint32_t summary_crc);
   void rebuild_summary();
+  void read_indexed_metadata();
+  void scan_metadata();
 
   std::unique_ptr<detail::RandomAccessFile> file_;
   Summary summary_;
+  std::vector<Metadata> metadata_records_;
+  std::map<std::string, std::map<std::string, std::string>> metadata_;
   uint64_t data_limit_ = 0;
 };
 
 // Reads a possibly damaged file (e.g. writer killed before close()): walks records from the
 // start, delivers the messages of every complete, CRC-valid chunk (and out-of-chunk messages),
 // and stops at the first incomplete or invalid record. Throws FormatError only when the file
-// is not MCAP at all (bad leading magic).
-RecoveryReport scan_salvage(const std::filesystem::path& path, const MessageCallback& callback);
+// is not MCAP at all (bad leading magic). Metadata records before that point go to
+// `on_metadata` (if set).
+RecoveryReport scan_salvage(const std::filesystem::path& path, const MessageCallback& callback,
+                            const MetadataCallback& on_metadata = {});
 
 // Writes everything scan_salvage finds into a complete, indexed MCAP file at `out`.
 RecoveryReport recover(const std::filesystem::path& in, const std::filesystem::path& out, WriterOptions options = {});

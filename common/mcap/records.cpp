@@ -67,6 +67,21 @@ void append_message(Bytes& out, const MessageView& message) {
   });
 }
 
+void append_metadata(Bytes& out, const Metadata& metadata) {
+  append_record(out, kMetadata, [&](ByteWriter& w) {
+    w.string(metadata.name);
+    w.string_map(metadata.metadata);
+  });
+}
+
+void append_metadata_index(Bytes& out, const MetadataIndex& index) {
+  append_record(out, kMetadataIndex, [&](ByteWriter& w) {
+    w.u64(index.offset);
+    w.u64(index.length);
+    w.string(index.name);
+  });
+}
+
 void append_statistics(Bytes& out, const Statistics& s) {
   append_record(out, kStatistics, [&](ByteWriter& w) {
     w.u64(s.message_count);
@@ -175,6 +190,21 @@ ChunkHeader parse_chunk_header(ByteReader& r) {
   c.records_file_offset = r.file_offset();
   c.records = r.bytes(length, "records");
   return c;
+}
+
+Metadata parse_metadata(ByteReader& r) {
+  Metadata m;
+  m.name = r.string("metadata name");
+  m.metadata = r.string_map("metadata");
+  return m;
+}
+
+MetadataIndex parse_metadata_index(ByteReader& r) {
+  MetadataIndex i;
+  i.offset = r.u64("metadata offset");
+  i.length = r.u64("metadata length");
+  i.name = r.string("metadata name");
+  return i;
 }
 
 Statistics parse_statistics(ByteReader& r) {

@@ -31,6 +31,10 @@ class CountingVisitor : public DataVisitor {
     ++report_.messages_salvaged;
     if (next_) next_->on_message(m);
   }
+  void on_metadata(const Metadata& m, const MetadataIndex& index) override {
+    ++report_.metadata_salvaged;
+    if (next_) next_->on_metadata(m, index);
+  }
 
  private:
   RecoveryReport& report_;
@@ -61,11 +65,16 @@ RecoveryReport salvage_walk(const std::filesystem::path& path, DataVisitor& visi
 
 class ForwardMessages : public DataVisitor {
  public:
-  explicit ForwardMessages(const MessageCallback& cb) : cb_(cb) {}
+  ForwardMessages(const MessageCallback& cb, const MetadataCallback& on_metadata)
+      : cb_(cb), on_metadata_(on_metadata) {}
   void on_message(const MessageView& m) override { cb_(m); }
+  void on_metadata(const Metadata& m, const MetadataIndex&) override {
+    if (on_metadata_) on_metadata_(m);
+  }
 
  private:
   const MessageCallback& cb_;
+  const MetadataCallback& on_metadata_;
 };
 
 // Re-creates schemas and channels in a new Writer, which assigns its own ids.
@@ -84,6 +93,7 @@ class Rewriter : public DataVisitor {
   void on_message(const MessageView& m) override {
     writer_.write(channel_ids_.at(m.channel_id), m.sequence, m.log_time, m.publish_time, m.data.data(), m.data.size());
   }
+  void on_metadata(const Metadata& m, const MetadataIndex&) override { writer_.write_metadata(m.name, m.metadata); }
   void finish() {
     if (!writer_.is_open()) writer_.open(out_, options_);  // header itself was unreadable
     writer_.close();
@@ -99,8 +109,9 @@ class Rewriter : public DataVisitor {
 
 }  // namespace
 
-RecoveryReport scan_salvage(const std::filesystem::path& path, const MessageCallback& callback) {
-  ForwardMessages forward(callback);
+RecoveryReport scan_salvage(const std::filesystem::path& path, const MessageCallback& callback,
+                            const MetadataCallback& on_metadata) {
+  ForwardMessages forward(callback, on_metadata);
   return salvage_walk(path, forward);
 }
 

@@ -70,6 +70,20 @@ struct ChunkIndex {
   uint64_t uncompressed_size = 0;
 };
 
+// A Metadata record: named string pairs about the whole file (not tied to a channel or a time).
+struct Metadata {
+  std::string name;
+  std::map<std::string, std::string> metadata;
+  bool operator==(const Metadata&) const = default;
+};
+
+struct MetadataIndex {
+  uint64_t offset = 0;  // file offset of the Metadata record's opcode
+  uint64_t length = 0;  // whole record, opcode and length prefix included
+  std::string name;
+  bool operator==(const MetadataIndex&) const = default;
+};
+
 struct Summary {
   std::string profile;
   std::string library;
@@ -77,6 +91,7 @@ struct Summary {
   std::map<uint16_t, Channel> channels;
   Statistics statistics;
   std::vector<ChunkIndex> chunk_indexes;
+  std::vector<MetadataIndex> metadata_indexes;  // file order
   // True when the footer pointed at a summary section whose CRC (if set) matched. When false the
   // fields above were rebuilt by scanning the data section.
   bool has_summary = false;
@@ -103,6 +118,7 @@ struct RecoveryReport {
   uint64_t messages_salvaged = 0;
   uint64_t schemas_salvaged = 0;
   uint64_t channels_salvaged = 0;
+  uint64_t metadata_salvaged = 0;
 };
 
 }  // namespace pf::mcap

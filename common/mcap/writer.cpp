@@ -45,6 +45,7 @@ void Writer::open(const std::filesystem::path& path, WriterOptions options) {
   channels_.clear();
   stats_ = {};
   chunk_indexes_.clear();
+  metadata_indexes_.clear();
   chunk_ = {};
 
   Bytes start(detail::kMagic.begin(), detail::kMagic.end());
@@ -120,6 +121,18 @@ void Writer::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns,
   ++stats_.channel_message_counts[channel_id];
 
   if (chunk_.records.size() >= options_.chunk_size) flush_chunk();
+}
+
+void Writer::write_metadata(std::string name, std::map<std::string, std::string> metadata) {
+  std::lock_guard lock(mutex_);
+  require_open("write_metadata");
+  Metadata m{std::move(name), std::move(metadata)};
+  Bytes record;
+  detail::append_metadata(record, m);
+  MetadataIndex index{position_, record.size(), std::move(m.name)};
+  emit(record);
+  metadata_indexes_.push_back(std::move(index));
+  ++stats_.metadata_count;
 }
 
 void Writer::finish_chunk() {
@@ -199,6 +212,9 @@ void Writer::close() {
     stats_.channel_count = static_cast<uint32_t>(channels_.size());
     group(detail::kStatistics, [&] { detail::append_statistics(tail, stats_); });
     group(detail::kChunkIndex, [&] { for (const auto& c : chunk_indexes_) detail::append_chunk_index(tail, c); });
+    group(detail::kMetadataIndex, [&] {
+      for (const auto& m : metadata_indexes_) detail::append_metadata_index(tail, m);
+    });
 
     const uint64_t summary_offset_start = position_ + tail.size();
     for (const auto& g : groups) detail::append_summary_offset(tail, g);

@@ -39,6 +39,10 @@ class Writer {
   // Throws std::invalid_argument for an unknown channel, std::logic_error when not open.
   void write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns, uint64_t publish_time_ns,
              const std::byte* data, size_t size);
+  // A Metadata record, written to the data section right away (between chunks: the open chunk
+  // stays in memory) and indexed in the summary. Names need not be unique. Throws
+  // std::logic_error when not open.
+  void write_metadata(std::string name, std::map<std::string, std::string> metadata);
   // Compresses and writes the open chunk now (no-op when it is empty), so every message written
   // so far is readable from the file, e.g. before acknowledging the end of a run.
   void finish_chunk();
@@ -68,6 +72,7 @@ class Writer {
   std::map<uint16_t, Channel> channels_;
   Statistics stats_;
   std::vector<ChunkIndex> chunk_indexes_;
+  std::vector<MetadataIndex> metadata_indexes_;
   OpenChunk chunk_;
 };
 

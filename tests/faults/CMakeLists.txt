@@ -5,3 +5,15 @@ target_include_directories(pf_fault_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/in
 target_link_libraries(pf_fault_tests PRIVATE pf_flight_log pf_test_files GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
 add_dependencies(pf_fault_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-launch)
 gtest_discover_tests(pf_fault_tests PROPERTIES LABELS integration TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+
+# Realtime fault injection: the test starts the five services itself, kills or stops one mid-flight
+# and watches the stack over DDS (domains 190..201). realtime_stack is shared with
+# tools/bench_faults, so it needs neither gtest nor the test file helpers.
+add_library(pf_realtime_stack STATIC realtime_stack.cpp)
+target_include_directories(pf_realtime_stack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pf_realtime_stack PUBLIC pf_dds PRIVATE pf_warnings)
+add_executable(pf_realtime_fault_tests realtime_fault_test.cpp)
+target_link_libraries(pf_realtime_fault_tests PRIVATE pf_realtime_stack pf_test_files GTest::gtest_main
+                      nlohmann_json::nlohmann_json pf_warnings)
+add_dependencies(pf_realtime_fault_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-vehicle-ctl pf-bag)
+gtest_discover_tests(pf_realtime_fault_tests PROPERTIES LABELS integration TIMEOUT 300 DISCOVERY_TIMEOUT 60)

@@ -2,7 +2,7 @@
 # started, by PID) and assert on what the logger recorded, never on timing. Each test has its own
 # DDS domain (120..139) so ctest may run them in parallel.
 add_executable(pf_stack_tests stack_harness.cpp lockstep_test.cpp startup_order_test.cpp realtime_test.cpp
-                              bad_input_test.cpp locator_test.cpp)
+                              bad_input_test.cpp locator_test.cpp late_join_test.cpp)
 target_link_libraries(pf_stack_tests PRIVATE pf_flight_log pf_test_files pf_app GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
 add_dependencies(pf_stack_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-launch pf-reproduce pf-flight-report)
 gtest_discover_tests(pf_stack_tests PROPERTIES LABELS integration TIMEOUT 900 DISCOVERY_TIMEOUT 60)

@@ -66,6 +66,40 @@ WrittenFile write_file(const std::filesystem::path& path, const WriterOptions& o
   return f;
 }
 
+MetadataFile write_metadata_file(const std::filesystem::path& path, Compression compression) {
+  MetadataFile out;
+  out.records = {
+      {"run", {{"vehicle", "1"}, {"operator", "bench"}}},
+      {"empty", {}},
+      {"run", {{"vehicle", "2"}, {"note", "a=b; c,d \"quoted\" \xc3\xa9"}}},
+      {"passiflight.gaps", {{"pf/vehicle/imu", "4"}, {"pf/sim/truth", "0"}}},
+  };
+  WrittenFile& f = out.file;
+  f.path = path;
+  f.messages = make_messages(120, 1500, 2);
+  WriterOptions options;
+  options.compression = compression;
+  options.chunk_size = 4096;
+  Writer w;
+  w.open(path, options);
+  const uint16_t schema = w.add_schema("pf::Telemetry", "omgidl", "struct Telemetry { double x; };");
+  for (size_t c = 0; c < 2; ++c) f.channels.push_back(w.add_channel(schema, "/topic_" + std::to_string(c), "cdr"));
+  for (size_t i = 0; i < f.messages.size(); ++i) {
+    const Msg& m = f.messages[i];
+    w.write(m.channel, m.sequence, m.log_time, m.publish_time, m.data.data(), m.data.size());
+    ++f.counts[m.channel];
+    if (i == 0) w.write_metadata(out.records[0].name, out.records[0].metadata);
+    if (i == 60) {
+      w.finish_chunk();
+      w.write_metadata(out.records[1].name, out.records[1].metadata);
+    }
+  }
+  w.write_metadata(out.records[2].name, out.records[2].metadata);
+  w.write_metadata(out.records[3].name, out.records[3].metadata);
+  w.close();
+  return out;
+}
+
 std::vector<std::byte> load(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path.string());

@@ -55,6 +55,15 @@ std::vector<Msg> make_messages(size_t count, size_t max_size, size_t channel_cou
 WrittenFile write_file(const std::filesystem::path& path, const WriterOptions& options, size_t count,
                        size_t max_size, size_t channel_count = 3);
 
+// 120 messages on 2 channels in chunks of 4 KiB, with Metadata records written while a chunk
+// is open (record 0), between chunks (1: an empty map), and right before close (2, 3; 2 repeats
+// the name of 0). `records` is what was written, in order.
+struct MetadataFile {
+  WrittenFile file;
+  std::vector<Metadata> records;
+};
+MetadataFile write_metadata_file(const std::filesystem::path& path, Compression compression);
+
 std::vector<std::byte> load(const std::filesystem::path& path);
 void save(const std::filesystem::path& path, const std::vector<std::byte>& bytes);
 

@@ -136,6 +136,28 @@ TEST(Writer, ConcurrentWritesAreAllRecordedInPerThreadOrder) {
   EXPECT_EQ(summary.statistics.message_count, kThreads * kPerThread);
 }
 
+// Footer record + closing magic: where the footer starts in a complete file.
+size_t footer_offset(const std::vector<std::byte>& bytes) { return bytes.size() - 8 - 29; }
+
+uint64_t get_u64(const std::vector<std::byte>& bytes, size_t at) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<uint64_t>(bytes[at + i]) << (8 * i);
+  return v;
+}
+
+// Keeps the data section (through DataEnd) and appends a footer that announces no summary.
+std::vector<std::byte> without_summary(std::vector<std::byte> bytes) {
+  const uint64_t summary_start = get_u64(bytes, footer_offset(bytes) + 9);
+  EXPECT_GT(summary_start, 0u);
+  bytes.resize(summary_start);
+  const std::byte footer[29] = {std::byte{0x02}, std::byte{20}};  // opcode, length 20, all offsets/CRC zero
+  bytes.insert(bytes.end(), std::begin(footer), std::end(footer));
+  const std::byte magic[8] = {std::byte{0x89}, std::byte{'M'}, std::byte{'C'}, std::byte{'A'},
+                              std::byte{'P'},  std::byte{'0'}, std::byte{'\r'}, std::byte{'\n'}};
+  bytes.insert(bytes.end(), std::begin(magic), std::end(magic));
+  return bytes;
+}
+
 TEST(Reader, FileWithoutSummaryIsIndexedByScanning) {
   TempDir dir;
   WriterOptions options;
@@ -145,19 +167,7 @@ TEST(Reader, FileWithoutSummaryIsIndexedByScanning) {
   full.open(f.path);
   const Summary expected = full.summary();
 
-  // Keep the data section (through DataEnd) and append a footer that announces no summary.
-  std::vector<std::byte> bytes = load(f.path);
-  const size_t footer_at = bytes.size() - 8 - 29;  // footer record + closing magic
-  uint64_t summary_start = 0;
-  for (int i = 0; i < 8; ++i) summary_start |= static_cast<uint64_t>(bytes[footer_at + 9 + i]) << (8 * i);
-  ASSERT_GT(summary_start, 0u);
-  bytes.resize(summary_start);
-  const std::byte footer[29] = {std::byte{0x02}, std::byte{20}};  // opcode, length 20, all offsets/CRC zero
-  bytes.insert(bytes.end(), std::begin(footer), std::end(footer));
-  const std::byte magic[8] = {std::byte{0x89}, std::byte{'M'}, std::byte{'C'}, std::byte{'A'},
-                              std::byte{'P'},  std::byte{'0'}, std::byte{'\r'}, std::byte{'\n'}};
-  bytes.insert(bytes.end(), std::begin(magic), std::end(magic));
-  save(dir / "nosummary.mcap", bytes);
+  save(dir / "nosummary.mcap", without_summary(load(f.path)));
 
   Summary rebuilt;
   EXPECT_EQ(read_all(dir / "nosummary.mcap", &rebuilt), f.messages);
@@ -173,6 +183,177 @@ TEST(Reader, FileWithoutSummaryIsIndexedByScanning) {
     EXPECT_EQ(rebuilt.chunk_indexes[i].message_index_offsets, expected.chunk_indexes[i].message_index_offsets);
     EXPECT_EQ(rebuilt.chunk_indexes[i].message_index_length, expected.chunk_indexes[i].message_index_length);
   }
+}
+
+
+class MetadataRoundTrip : public ::testing::TestWithParam<Compression> {};
+
+TEST_P(MetadataRoundTrip, RecordsAreReadBackThroughTheSummaryIndex) {
+  TempDir dir;
+  const MetadataFile mf = write_metadata_file(dir / "meta.mcap", GetParam());
+  Reader r;
+  r.open(mf.file.path);
+  std::vector<Msg> read;
+  r.for_each_message([&](const MessageView& v) { read.push_back(to_msg(v)); });
+  EXPECT_EQ(read, mf.file.messages);
+
+  const Summary& summary = r.summary();
+  EXPECT_TRUE(summary.has_summary);
+  EXPECT_EQ(r.metadata_records(), mf.records);
+  EXPECT_EQ(summary.statistics.metadata_count, mf.records.size());
+  const std::map<std::string, std::map<std::string, std::string>> merged = {
+      {"run", {{"vehicle", "2"}, {"operator", "bench"}, {"note", mf.records[2].metadata.at("note")}}},
+      {"empty", {}},
+      {"passiflight.gaps", {{"pf/vehicle/imu", "4"}, {"pf/sim/truth", "0"}}},
+  };
+  EXPECT_EQ(r.metadata(), merged);
+}
+
+TEST_P(MetadataRoundTrip, SummaryIndexPointsAtEachRecordOutsideTheChunks) {
+  TempDir dir;
+  const MetadataFile mf = write_metadata_file(dir / "meta.mcap", GetParam());
+  const std::vector<std::byte> bytes = load(mf.file.path);
+  Reader r;
+  r.open(mf.file.path);
+  const Summary& summary = r.summary();
+  ASSERT_EQ(summary.metadata_indexes.size(), mf.records.size());
+  ASSERT_GT(summary.chunk_indexes.size(), 5u);
+  uint64_t previous = 0;
+  for (size_t i = 0; i < mf.records.size(); ++i) {
+    const MetadataIndex& index = summary.metadata_indexes[i];
+    EXPECT_EQ(index.name, mf.records[i].name);
+    EXPECT_GT(index.offset, previous) << "indexes are in file order";
+    previous = index.offset;
+    ASSERT_LE(index.offset + index.length, footer_offset(bytes));
+    EXPECT_EQ(bytes[index.offset], std::byte{0x0C}) << "index " << i << " does not point at a metadata record";
+    EXPECT_EQ(get_u64(bytes, index.offset + 1), index.length - 9);
+    for (const auto& c : summary.chunk_indexes) {
+      const bool inside = index.offset >= c.chunk_start_offset && index.offset < c.chunk_start_offset + c.chunk_length;
+      EXPECT_FALSE(inside) << "metadata " << i << " inside the chunk at " << c.chunk_start_offset;
+    }
+  }
+  // The one written while a chunk was open lands before that chunk, the last ones after all.
+  EXPECT_LT(summary.metadata_indexes[0].offset, summary.chunk_indexes[0].chunk_start_offset);
+  EXPECT_GT(summary.metadata_indexes[3].offset, summary.chunk_indexes.back().chunk_start_offset);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllCompressions, MetadataRoundTrip,
+                         ::testing::Values(Compression::None, Compression::Zstd, Compression::Lz4),
+                         [](const auto& info) {
+                           return std::string(info.param == Compression::None   ? "None"
+                                              : info.param == Compression::Zstd ? "Zstd"
+                                                                                : "Lz4");
+                         });
+
+TEST(Metadata, FileWithoutSummaryExposesItByScanning) {
+  TempDir dir;
+  const MetadataFile mf = write_metadata_file(dir / "meta.mcap", Compression::Zstd);
+  Reader full;
+  full.open(mf.file.path);
+  save(dir / "nosummary.mcap", without_summary(load(mf.file.path)));
+
+  Reader r;
+  r.open(dir / "nosummary.mcap");
+  EXPECT_FALSE(r.summary().has_summary);
+  EXPECT_EQ(r.metadata_records(), mf.records);
+  EXPECT_EQ(r.metadata(), full.metadata());
+  EXPECT_EQ(r.summary().metadata_indexes, full.summary().metadata_indexes);
+  EXPECT_EQ(r.summary().statistics.metadata_count, mf.records.size());
+}
+
+TEST(Metadata, FileWithoutAnyHasNone) {
+  TempDir dir;
+  WriterOptions options;
+  const WrittenFile f = write_file(dir / "plain.mcap", options, 20, 100);
+  Reader r;
+  r.open(f.path);
+  EXPECT_TRUE(r.metadata().empty());
+  EXPECT_TRUE(r.metadata_records().empty());
+  EXPECT_TRUE(r.summary().metadata_indexes.empty());
+  EXPECT_EQ(r.summary().statistics.metadata_count, 0u);
+  Reader unopened;
+  EXPECT_THROW(unopened.metadata(), std::logic_error);
+}
+
+TEST(Metadata, WritingAfterCloseIsRejected) {
+  TempDir dir;
+  Writer w;
+  EXPECT_THROW(w.write_metadata("x", {}), std::logic_error);
+  w.open(dir / "m.mcap");
+  w.close();
+  EXPECT_THROW(w.write_metadata("x", {}), std::logic_error);
+}
+
+// With the summary CRC switched off (0 = not set), only the index checks stand between a bad
+// Metadata Index and wrong metadata.
+TEST(Metadata, MisplacedIndexIsAFormatErrorNamingTheOffset) {
+  TempDir dir;
+  const MetadataFile mf = write_metadata_file(dir / "meta.mcap", Compression::None);
+  Reader good;
+  good.open(mf.file.path);
+  const MetadataIndex first = good.summary().metadata_indexes.at(0);
+  const uint64_t chunk = good.summary().chunk_indexes.at(1).chunk_start_offset;
+  std::vector<std::byte> bytes = load(mf.file.path);
+  const size_t crc_at = footer_offset(bytes) + 9 + 16;
+  for (size_t i = 0; i < 4; ++i) bytes[crc_at + i] = std::byte{0};
+  // The index record's content starts with the record's offset then its length.
+  size_t index_at = 0;
+  for (size_t p = get_u64(bytes, footer_offset(bytes) + 9); p + 16 <= footer_offset(bytes); ++p) {
+    if (get_u64(bytes, p) == first.offset && get_u64(bytes, p + 8) == first.length) index_at = p;
+  }
+  ASSERT_GT(index_at, 0u);
+
+  auto error_of = [&](uint64_t offset, uint64_t length) {
+    std::vector<std::byte> bad = bytes;
+    for (int i = 0; i < 8; ++i) {
+      bad[index_at + i] = static_cast<std::byte>((offset >> (8 * i)) & 0xFF);
+      bad[index_at + 8 + i] = static_cast<std::byte>((length >> (8 * i)) & 0xFF);
+    }
+    save(dir / "bad.mcap", bad);
+    Reader r;
+    try {
+      r.open(dir / "bad.mcap");
+    } catch (const FormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of(chunk, first.length).find("offset " + std::to_string(chunk) + ": metadata index \"run\" points at a chunk record"),
+            std::string::npos)
+      << error_of(chunk, first.length);
+  EXPECT_NE(error_of(first.offset, first.length + 1).find("disagrees with its index"), std::string::npos);
+  EXPECT_NE(error_of(first.offset, 1ull << 40).find("outside the data section"), std::string::npos);
+  EXPECT_NE(error_of(first.offset, 3).find("outside the data section"), std::string::npos);
+  EXPECT_EQ(error_of(first.offset, first.length), "no error");
+}
+
+// Every byte of the metadata records and of the summary is covered by the data section CRC or the
+// summary CRC: no flip there can change what a reader returns.
+TEST(Metadata, EveryBitFlipInMetadataOrSummaryIsDetected) {
+  TempDir dir;
+  const MetadataFile mf = write_metadata_file(dir / "meta.mcap", Compression::Zstd);
+  const std::vector<std::byte> bytes = load(mf.file.path);
+  Reader good;
+  good.open(mf.file.path);
+  std::vector<size_t> positions;
+  for (const auto& index : good.summary().metadata_indexes) {
+    for (uint64_t p = index.offset; p < index.offset + index.length; ++p) positions.push_back(p);
+  }
+  for (size_t p = get_u64(bytes, footer_offset(bytes) + 9); p < bytes.size(); ++p) positions.push_back(p);
+  for (size_t pos : positions) {
+    std::vector<std::byte> bad = bytes;
+    bad[pos] ^= std::byte(1u << (pos % 8));
+    save(dir / "flip.mcap", bad);
+    try {
+      Reader r;
+      r.open(dir / "flip.mcap");
+      r.for_each_message([](const MessageView&) {});
+      ADD_FAILURE() << "flip at " << pos << " went undetected";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("offset"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_GT(positions.size(), 300u);
 }
 
 }  // namespace

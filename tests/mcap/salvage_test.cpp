@@ -91,6 +91,53 @@ INSTANTIATE_TEST_SUITE_P(AllCompressions, Salvage,
                                               : info.param == Compression::Zstd ? "Zstd" : "Lz4");
                          });
 
+TEST(SalvageMetadata, IntactFileDeliversEveryRecord) {
+  TempDir dir;
+  const MetadataFile mf = write_metadata_file(dir / "meta.mcap", Compression::Zstd);
+  std::vector<Metadata> got;
+  size_t messages = 0;
+  const RecoveryReport report = scan_salvage(
+      mf.file.path, [&](const MessageView&) { ++messages; }, [&](const Metadata& m) { got.push_back(m); });
+  EXPECT_EQ(got, mf.records);
+  EXPECT_EQ(report.metadata_salvaged, mf.records.size());
+  EXPECT_EQ(messages, mf.file.messages.size());
+  EXPECT_TRUE(report.reached_data_end);
+  // Without a metadata callback salvage still steps over the records.
+  EXPECT_EQ(scan_salvage(mf.file.path, [](const MessageView&) {}).messages_salvaged, mf.file.messages.size());
+}
+
+// A writer killed after some Metadata records: they are as salvageable as the chunks before the
+// cut, and recover() carries them into the new file's data section and summary index.
+TEST(SalvageMetadata, CutFileKeepsTheRecordsBeforeTheCutAndRecoverCopiesThem) {
+  TempDir dir;
+  const MetadataFile mf = write_metadata_file(dir / "meta.mcap", Compression::Lz4);
+  const std::vector<std::byte> bytes = load(mf.file.path);
+  Summary summary;
+  read_all(mf.file.path, &summary);
+  const MetadataIndex& second = summary.metadata_indexes.at(1);
+  // Just past the second record: chunks follow it, so the cut lands inside the data section.
+  const uint64_t cut = second.offset + second.length + 5;
+  ASSERT_LT(cut, summary.metadata_indexes.at(2).offset);
+  save(dir / "cut.mcap", std::vector<std::byte>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(cut)));
+
+  std::vector<Metadata> got;
+  const RecoveryReport report =
+      scan_salvage(dir / "cut.mcap", [](const MessageView&) {}, [&](const Metadata& m) { got.push_back(m); });
+  EXPECT_EQ(got, std::vector<Metadata>(mf.records.begin(), mf.records.begin() + 2));
+  EXPECT_EQ(report.metadata_salvaged, 2u);
+  EXPECT_FALSE(report.reached_data_end);
+
+  const RecoveryReport recovered = recover(dir / "cut.mcap", dir / "fixed.mcap");
+  EXPECT_EQ(recovered.metadata_salvaged, 2u);
+  Reader fixed;
+  fixed.open(dir / "fixed.mcap");
+  EXPECT_TRUE(fixed.summary().has_summary);
+  EXPECT_EQ(fixed.metadata_records(), got);
+  EXPECT_EQ(fixed.summary().metadata_indexes.size(), 2u);
+  EXPECT_EQ(fixed.summary().statistics.metadata_count, 2u);
+  EXPECT_EQ(fixed.metadata().count("passiflight.gaps"), 0u) << "written after the cut";
+}
+
 TEST(SalvageKill, SigkilledWriterLeavesCompletedChunksReadable) {
   TempDir dir;
   const auto path = dir / "killed.mcap";
