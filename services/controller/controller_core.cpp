@@ -106,7 +106,8 @@ bool ControllerCore::on_pose(const Eigen::Vector3d& position, const Eigen::Quate
 
 std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(const Eigen::Quaterniond& q,
                                                                        const Eigen::Vector3d& omega_body,
-                                                                       uint64_t now_ns) {
+                                                                       uint64_t now_ns,
+                                                                       const std::optional<Eigen::Vector3d>& accel_body) {
   if (!q.coeffs().allFinite() || !omega_body.allFinite()) {
     ++imu_rejected_;
     check(now_ns);
@@ -114,6 +115,11 @@ std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(const Eig
   }
   imu_fresh_ns_ = now_ns;
   last_q_ = q;
+  // A measured specific force describes the interval that just ended, as the last command was
+  // meant to; measured, it also holds when the vehicle's mass or motors differ from the model.
+  const control::PbcConfig& model = pbc_.config();
+  if (accel_body && accel_body->allFinite()) interval_accel_z_ = (q * *accel_body).z() - model.gravity;
+  else interval_accel_z_ = commanded_accel_z_;
   dead_reckon(now_ns);
   check(now_ns);
   if (auto_arm_due(now_ns)) enter_flying(now_ns);
@@ -164,7 +170,8 @@ bool ControllerCore::check(uint64_t now_ns) {
     }
   }
   if (mode_ == Mode::Failsafe && cause_ == Cause::PoseLost && !landed_ &&
-      z_est_ <= f.ground_z_m - f.touchdown_margin_m) {
+      (z_est_ <= f.ground_z_m - f.touchdown_margin_m ||
+       (still_since_ns_ && now_ns - *still_since_ns_ >= kStillForLandingNs))) {
     landed_ = true;
     reason_ = "failsafe descent: touched down, motors off";
   }
@@ -232,6 +239,10 @@ void ControllerCore::enter_failsafe(Cause cause, const std::string& reason) {
   mode_ = Mode::Failsafe;
   cause_ = cause;
   landed_ = false;
+  descent_established_ = false;
+  still_since_ns_.reset();
+  descent_integral_ = 0.0;
+  failsafe_since_ns_.reset();
   reason_ = reason;
 }
 
@@ -245,17 +256,39 @@ void ControllerCore::dead_reckon(uint64_t now_ns) {
   if (!last_pose_ || landed_) return;
   // The last command acts from when it was sent until now: constant acceleration over the step.
   const double dt = age_s(now_ns, reckoned_ns_);
-  z_est_ += vz_est_ * dt + 0.5 * commanded_accel_z_ * dt * dt;
-  vz_est_ += commanded_accel_z_ * dt;
+  z_est_ += vz_est_ * dt + 0.5 * interval_accel_z_ * dt * dt;
+  vz_est_ += interval_accel_z_ * dt;
   reckoned_ns_ = now_ns;
+  // Land detection that does not need the height: a descent that was under way and has stopped
+  // (the ground pushes back, which a measured specific force shows) for kStillForLanding.
+  if (mode_ == Mode::Failsafe && cause_ == Cause::PoseLost) {
+    const double speed = failsafe_.descent_speed_mps;
+    if (vz_est_ < -0.5 * speed) descent_established_ = true;
+    // Integrated once the proportional loop has had a second to reach the set speed, so the
+    // approach does not wind it up; clamped so that the integral alone never asks for more than
+    // the allowed acceleration.
+    if (!failsafe_since_ns_) failsafe_since_ns_ = now_ns;
+    if (now_ns - *failsafe_since_ns_ >= kIntegrateAfterNs) {
+      const double limit = failsafe_.descent_accel_mps2 / kDescentIntegralGain;
+      descent_integral_ = std::clamp(descent_integral_ + (-speed - vz_est_) * dt, -limit, limit);
+    }
+    if (descent_established_ && vz_est_ > -0.2 * speed) {
+      if (!still_since_ns_) still_since_ns_ = now_ns;
+    } else {
+      still_since_ns_.reset();
+    }
+  }
 }
 
 control::AttitudeLoopOutput ControllerCore::descent(const Eigen::Quaterniond& q,
                                                     const Eigen::Vector3d& omega_body) const {
   const FailsafeConfig& f = failsafe_;
   const control::PbcConfig& c = pbc_.config();
-  const double accel = std::clamp(f.vertical_gain_per_s * (-f.descent_speed_mps - vz_est_),
-                                  -f.descent_accel_mps2, f.descent_accel_mps2);
+  // PI on the vertical speed: the integral takes up what the model's hover thrust gets wrong
+  // (mass, motors), which a measured specific force reveals.
+  const double accel =
+      std::clamp(f.vertical_gain_per_s * (-f.descent_speed_mps - vz_est_) + kDescentIntegralGain * descent_integral_,
+                 -f.descent_accel_mps2, f.descent_accel_mps2);
   const double cos_tilt = (q * Eigen::Vector3d::UnitZ()).z();
   const double thrust = std::max(0.0, c.mass_kg * (c.gravity + accel) / std::max(cos_tilt, kMinCosTilt));
   return pbc_.attitude_towards(level_, thrust, q, omega_body);

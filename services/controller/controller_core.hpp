@@ -46,8 +46,11 @@ class ControllerCore {
   // the law (zero while no position-loop output exists); Failsafe: the descent, or zero once
   // landed or after an IMU loss. std::nullopt for a non-finite sample (counted, age not
   // refreshed): send nothing, so the vehicle keeps its last command until its own timeout.
+  // `accel_body`, the IMU's specific force [m/s^2] if it has one, feeds the descent's dead
+  // reckoning; without it the reckoning uses the thrust this core commanded.
   std::optional<control::AttitudeLoopOutput> on_attitude(const Eigen::Quaterniond& q,
-                                                         const Eigen::Vector3d& omega_body, uint64_t now_ns);
+                                                         const Eigen::Vector3d& omega_body, uint64_t now_ns,
+                                                         const std::optional<Eigen::Vector3d>& accel_body = {});
   // Evaluates the ages (and the descent's touchdown); true when the mode or its reason changed.
   // Called from on_attitude, and by the service on a timer so a silent IMU is noticed.
   bool check(uint64_t now_ns);
@@ -113,6 +116,14 @@ class ControllerCore {
   // Vertical dead reckoning from the last fresh pose with the accelerations commanded since.
   double z_est_ = 0.0, vz_est_ = 0.0;
   uint64_t reckoned_ns_ = 0;
+  double interval_accel_z_ = 0.0;  // vertical acceleration over the interval being reckoned
+  bool descent_established_ = false;
+  std::optional<uint64_t> still_since_ns_;  // the descent stopped (on the ground) since then
+  static constexpr uint64_t kStillForLandingNs = 500'000'000;
+  static constexpr double kDescentIntegralGain = 3.0;  // [1/s^2], the mass-error tests settle with it inside a 3 s descent
+  double descent_integral_ = 0.0;  // integral of the vertical speed error [m]
+  static constexpr uint64_t kIntegrateAfterNs = 500'000'000;
+  std::optional<uint64_t> failsafe_since_ns_;
   double commanded_accel_z_ = 0.0;                             // of the last command returned
   Eigen::Quaterniond level_ = Eigen::Quaterniond::Identity();  // the descent's q_d: yaw held
 

@@ -161,7 +161,8 @@ void ControllerNode::handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns) {
 bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
   last_imu_stamp_ns_ = imu.stamp_ns();
   const auto out =
-      core_.on_attitude(service::to_eigen(imu.orientation()), service::to_eigen(imu.omega_body()), now_ns);
+      core_.on_attitude(service::to_eigen(imu.orientation()), service::to_eigen(imu.omega_body()), now_ns,
+                                     service::to_eigen(imu.accel_body()));
   on_mode_change(now_ns);
   ++imu_steps_;
   if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0)

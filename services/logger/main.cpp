@@ -42,8 +42,10 @@ std::string help_footer() {
            files +
            "  recording.mcap (--mcap): one omgidl schema per type (the IDL text), one cdr channel "
            "per topic with its reader QoS as metadata, log time = receive time, publish time = DDS "
-           "source timestamp; the open chunk is completed before the END ack\n"
-           "  summary.json  {\"topics\": {topic: {\"count\", \"file\"}}, \"duration_wall_s\"}, "
+           "source timestamp; the open chunk is completed before the END ack; on a clean stop metadata "
+           "passiflight.gaps (per topic, samples missing from the writers' sequence numbers) and "
+           "passiflight.recorder (qos: lockstep|realtime)\n"
+           "  summary.json  {\"topics\": {topic: {\"count\", \"gaps\", \"file\"}}, \"duration_wall_s\"}, "
            "rewritten every 3 s and on exit\n"
            "Publishes: pf/health (node pf-logger); pf/lockstep/ack (node logger) after a lockstep "
            "END of --vehicle, and every 16 steps with the last step whose samples are all recorded "
@@ -144,6 +146,8 @@ int main(int argc, char** argv) {
         health.set(pf::msg::HEALTH_STOPPING, "shutting down");
         recorder.finish();
         if (mcap) {
+            // Only a clean stop gets here, so a file without these records was not closed by us.
+            mcap->write_recorder_metadata(recorder.gaps(), options.qos);
             mcap->close();
             spdlog::info("closed {}", mcap->path().string());
         }

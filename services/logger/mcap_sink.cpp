@@ -19,6 +19,15 @@ std::string passiflight_idl_text() {
     return text.str();
 }
 
+std::string recorder_qos_name(dds::QosSet qos) {
+    switch (qos) {
+        case dds::QosSet::Lockstep: return "lockstep";
+        case dds::QosSet::RealtimeRecorder: return "realtime";
+        case dds::QosSet::Realtime: return "realtime-vehicle";
+    }
+    throw std::invalid_argument("recorder_qos_name: unknown QosSet " + std::to_string(static_cast<int>(qos)));
+}
+
 McapRecording::McapRecording(const std::filesystem::path& path, mcap::WriterOptions options)
     : path_(path), idl_(passiflight_idl_text()) {
     if (path.has_parent_path()) {
@@ -113,6 +122,14 @@ void McapRecording::commit() {
     wait_drained();
     rethrow_error();
     if (writer_.is_open()) writer_.finish_chunk();
+}
+
+void McapRecording::write_recorder_metadata(const std::map<std::string, std::uint64_t>& gaps, dds::QosSet qos) {
+    std::map<std::string, std::string> gap_text;
+    for (const auto& [topic, n] : gaps) gap_text[topic] = std::to_string(n);
+    // The Writer puts both between chunks right away; samples still queued follow in later chunks.
+    writer_.write_metadata(kGapsMetadataName, std::move(gap_text));
+    writer_.write_metadata(kRecorderMetadataName, {{"qos", recorder_qos_name(qos)}});
 }
 
 void McapRecording::close() {

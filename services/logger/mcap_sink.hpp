@@ -14,10 +14,21 @@
 #include <thread>
 #include <vector>
 
+#include "dds/participant.hpp"
 #include "logger/topic_sink.hpp"
 #include "mcap/writer.hpp"
 
 namespace pf::logger {
+
+// Metadata records pf-logger writes when it stops cleanly (a killed logger's file has neither):
+//   passiflight.gaps      recorded topic -> samples missing from its writers' sequence numbers,
+//                         decimal text (summary.json's "gaps")
+//   passiflight.recorder  "qos" -> the recorder's QoS family, see recorder_qos_name()
+inline constexpr const char* kGapsMetadataName = "passiflight.gaps";
+inline constexpr const char* kRecorderMetadataName = "passiflight.recorder";
+// "lockstep" (Lockstep), "realtime" (RealtimeRecorder), "realtime-vehicle" (Realtime, the
+// vehicle's keep-last-1 readers, which pf-logger does not use).
+std::string recorder_qos_name(dds::QosSet qos);
 
 // The whole text of idl/passiflight.idl (path baked in at build time). Throws naming the path.
 std::string passiflight_idl_text();
@@ -39,6 +50,9 @@ public:
     // Waits until every queued sample is in the file, then completes the open chunk: every
     // sample written so far becomes readable. Throws the first write error, if any.
     void commit();
+    // The run's totals as the passiflight.gaps and passiflight.recorder metadata records, for a
+    // clean stop: call it after the recorder finished, before close(). Throws after close().
+    void write_recorder_metadata(const std::map<std::string, std::uint64_t>& gaps, dds::QosSet qos);
     // Drains the queue, writes summary and footer; idempotent.
     void close();
     const std::filesystem::path& path() const { return path_; }

@@ -466,6 +466,14 @@ std::uint64_t Recorder::count(const std::string& topic) const {
     return c == nullptr ? 0 : c->count.load();
 }
 
+std::map<std::string, std::uint64_t> Recorder::gaps() const {
+    std::map<std::string, std::uint64_t> gaps;
+    for (const auto& c : channels_) {
+        if (c->recorded) gaps[c->topic] = c->gaps.load();
+    }
+    return gaps;
+}
+
 std::uint64_t Recorder::total_count() const {
     std::uint64_t total = 0;
     for (const auto& c : channels_) total += c->count.load();

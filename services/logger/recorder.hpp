@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -77,6 +78,9 @@ public:
     // Samples recorded so far on `topic` (all vehicles); 0 for a topic not recorded.
     std::uint64_t count(const std::string& topic) const;
     std::uint64_t total_count() const;
+    // Per recorded topic, the samples missing from its writers' sequence numbers so far (what
+    // summary.json calls "gaps"); final once finish() returned.
+    std::map<std::string, std::uint64_t> gaps() const;
 
     // Step of the last END handshake answered with an ack, if any.
     std::optional<std::uint64_t> end_acked_step() const;

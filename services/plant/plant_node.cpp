@@ -116,10 +116,21 @@ void PlantNode::publish_state(uint64_t step) {
     imu.seq(step);
     imu.orientation(service::to_array(m.orientation));
     imu.omega_body(service::to_array(m.omega_body));
-    imu.accel_body(service::to_array(sim::specific_force_body(applied, config_.vehicle)));
+    imu.accel_body(service::to_array(specific_force_body(step, state)));
     if (imu_writer_.write(imu)) ++imu_published_;
   }
   publish_status(stamp, false);
+}
+
+Eigen::Vector3d PlantNode::specific_force_body(uint64_t step, const sim::RigidBodyState& state) {
+  // What an ideal accelerometer reads averaged over the step that just ended: the velocity change
+  // minus gravity. Unlike thrust / m it sees the ground: +g at rest, a spike at touchdown.
+  const Eigen::Vector3d gravity_up(0.0, 0.0, config_.vehicle.gravity);
+  Eigen::Vector3d world = gravity_up;
+  if (previous_velocity_ && step > 0) world += (state.velocity - *previous_velocity_) / timing_.attitude_period_s();
+  else if (!vehicle_.plant().on_ground()) world = state.orientation * sim::specific_force_body(vehicle_.plant().applied(), config_.vehicle);
+  previous_velocity_ = state.velocity;
+  return state.orientation.conjugate() * world;
 }
 
 void PlantNode::publish_status(uint64_t now_ns, bool force) {

@@ -31,6 +31,7 @@ class PlantNode {
   int run_realtime();
   void publish_state(uint64_t step);
   void publish_status(uint64_t now_ns, bool force);
+  Eigen::Vector3d specific_force_body(uint64_t step, const sim::RigidBodyState& state);
   void publish_clock(uint64_t step, uint8_t phase);
   // One step of the vehicle over its period: staleness timer, physics, divergence, touchdowns.
   void step_vehicle(uint64_t step);
@@ -80,6 +81,7 @@ class PlantNode {
   vehicle::Arming last_arming_ = vehicle::Arming::Disarmed;
   bool arm_pending_ = false;
   bool imu_fault_logged_ = false;
+  std::optional<Eigen::Vector3d> previous_velocity_;  // truth of the last IMU sample
 };
 
 }  // namespace pf::plant

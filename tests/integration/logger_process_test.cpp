@@ -8,6 +8,7 @@
 #include <condition_variable>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -20,6 +21,8 @@
 
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
+#include "logger/mcap_sink.hpp"
+#include "mcap/reader.hpp"
 #include "passiflightPubSubTypes.h"
 
 namespace {
@@ -107,6 +110,20 @@ nlohmann::json read_json(const fs::path& path) {
     return nlohmann::json::parse(in);
 }
 
+// A clean stop (END with --exit-on-end, or SIGTERM) ends the MCAP file with the run's gap counts
+// (all of summary.json's, none invented) and the recorder's QoS.
+void expect_clean_stop_metadata(const fs::path& mcap_file, const nlohmann::json& summary) {
+    pf::mcap::Reader reader;
+    ASSERT_NO_THROW(reader.open(mcap_file)) << mcap_file;
+    const auto& metadata = reader.metadata();
+    ASSERT_EQ(metadata.count(pf::logger::kGapsMetadataName), 1u) << mcap_file;
+    std::map<std::string, std::string> expected;
+    for (const auto& [topic, entry] : summary["topics"].items()) expected[topic] = entry["gaps"].dump();
+    EXPECT_EQ(metadata.at(pf::logger::kGapsMetadataName), expected);
+    ASSERT_EQ(metadata.count(pf::logger::kRecorderMetadataName), 1u) << mcap_file;
+    EXPECT_EQ(metadata.at(pf::logger::kRecorderMetadataName).at("qos"), "lockstep");
+}
+
 TEST(LoggerProcess, ReadyThenEndHandshakeThenExitAndSigtermShutdown) {
     const fs::path dir = fs::temp_directory_path() / ("pf_logger_process_" + std::to_string(::getpid()));
     fs::remove_all(dir);
@@ -118,7 +135,8 @@ TEST(LoggerProcess, ReadyThenEndHandshakeThenExitAndSigtermShutdown) {
 
     const std::string domain = std::to_string(kDomain);
     pid_t pid = spawn({PF_LOGGER_EXE, "--domain", domain, "--vehicle", "3", "--out", (dir / "a").string(),
-                       "--ready-topics", "pf/sim/truth", "--exit-on-end", "--log-level", "warn"});
+                       "--mcap", (dir / "a" / "recording.mcap").string(), "--ready-topics", "pf/sim/truth",
+                       "--exit-on-end", "--log-level", "warn"});
     ASSERT_GT(pid, 0);
     ASSERT_TRUE(observer.wait_for_state(pf::msg::HEALTH_STARTING));
     // READY needs a pf/sim/truth writer: none exists yet.
@@ -149,6 +167,7 @@ TEST(LoggerProcess, ReadyThenEndHandshakeThenExitAndSigtermShutdown) {
     const auto summary = read_json(dir / "a" / "summary.json");
     EXPECT_EQ(summary["topics"]["pf/sim/truth"]["count"], 1);
     EXPECT_EQ(summary["topics"]["pf/vehicle/imu"]["count"], 1);
+    expect_clean_stop_metadata(dir / "a" / "recording.mcap", summary);
     std::ifstream csv(dir / "a" / "pf_sim_truth.csv");
     std::string header, row;
     std::getline(csv, header);
@@ -159,7 +178,7 @@ TEST(LoggerProcess, ReadyThenEndHandshakeThenExitAndSigtermShutdown) {
     // clock writer's history still holds vehicle 3's END, which must not trigger a handshake here.
     observer.reset();
     pid = spawn({PF_LOGGER_EXE, "--domain", domain, "--vehicle", "4", "--out", (dir / "b").string(),
-                 "--log-level", "warn"});
+                 "--mcap", (dir / "b" / "recording.mcap").string(), "--log-level", "warn"});
     ASSERT_GT(pid, 0);
     ASSERT_TRUE(observer.wait_for_state(pf::msg::HEALTH_READY));
     ASSERT_TRUE(truth.wait_for_matched(1, kGuard));
@@ -176,6 +195,7 @@ TEST(LoggerProcess, ReadyThenEndHandshakeThenExitAndSigtermShutdown) {
     EXPECT_TRUE(observer.wait_for_state(pf::msg::HEALTH_STOPPING));
     const auto summary_b = read_json(dir / "b" / "summary.json");
     EXPECT_EQ(summary_b["topics"]["pf/sim/truth"]["count"], 2);
+    expect_clean_stop_metadata(dir / "b" / "recording.mcap", summary_b);
     std::ifstream csv_b(dir / "b" / "pf_sim_truth.csv");
     std::vector<std::string> lines;
     for (std::string line; std::getline(csv_b, line);) lines.push_back(line);

@@ -1,25 +1,32 @@
 // Drives the recording core in-process over real DDS: known samples in, exact CSV rows out, and
 // the lockstep END handshake answered only once every expected sample is on disk.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
 #include "logger/csv_format.hpp"
+#include "logger/mcap_sink.hpp"
 #include "logger/recorder.hpp"
+#include "mcap/reader.hpp"
 #include "passiflightPubSubTypes.h"
 
 namespace pf::logger {
@@ -534,6 +541,175 @@ TEST(Recorder, TopicFilterLimitsFilesAndReadinessWaitsForWriters) {
     EXPECT_EQ(summary["topics"].size(), 3u);
     EXPECT_EQ(summary["topics"]["pf/vehicle/imu"]["count"], 1);
     EXPECT_EQ(summary["topics"]["pf/vehicle/command"]["count"], 0);
+}
+
+// `pf-bag ARGS...` (built beside pf-logger): its stdout; stderr goes to `err` if given.
+std::string run_pf_bag(const std::vector<std::string>& args, int& exit_code, const fs::path& err = "/dev/null") {
+    const fs::path exe = fs::path(PF_LOGGER_EXE).parent_path() / "pf-bag";
+    EXPECT_TRUE(fs::exists(exe)) << exe << " is missing: build the pf-bag target too";
+    std::string command = "'" + exe.string() + "'";
+    for (const auto& a : args) command += " '" + a + "'";
+    command += " 2>'" + err.string() + "'";
+    std::string out;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (pipe == nullptr) {
+        exit_code = -1;
+        return out;
+    }
+    char buffer[4096];
+    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+    const int status = ::pclose(pipe);
+    exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return out;
+}
+
+nlohmann::json pf_bag_info_json(const fs::path& file) {
+    int exit_code = 0;
+    const std::string out = run_pf_bag({"info", "--json", file.string()}, exit_code);
+    EXPECT_EQ(exit_code, 0) << "pf-bag info --json " << file;
+    return exit_code == 0 ? nlohmann::json::parse(out) : nlohmann::json();
+}
+
+bool wait_for_publication_matches(eprosima::fastdds::dds::DataWriter* writer, int n) {
+    return eventually([&] {
+        eprosima::fastdds::dds::PublicationMatchedStatus status;
+        return writer->get_publication_matched_status(status) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+               status.current_count == n;
+    });
+}
+
+// Realtime QoS loses samples on a busy machine, but a test cannot rely on loss (or on its absence)
+// from best-effort delivery. What is deterministic: samples the writer publishes while no reader
+// of the recorder matches it. The IMU writer's publisher moves to a DDS partition the recorder's
+// subscriber is not in, writes kHidden samples (each takes a sequence number; volatile
+// durability never resends them), and moves back, so the recorder sees that writer's sequence
+// numbers jump by exactly kHidden. pf/sim/truth on the same participant loses nothing.
+TEST(Recorder, RealtimeGapsReachSummaryMcapMetadataAndPfBag) {
+    namespace fdds = eprosima::fastdds::dds;
+    using eprosima::fastrtps::types::ReturnCode_t;
+    constexpr std::uint32_t kDomain = 158;
+    constexpr int kBefore = 3, kHidden = 4, kAfter = 2, kTruth = 6;
+    TempDir dir("realtime_gaps");
+    const fs::path mcap_path = dir.path() / "recording.mcap";
+
+    RecorderOptions options = test_options(kDomain, dir.path());
+    options.qos = dds::QosSet::RealtimeRecorder;
+    options.topic_regex = "^pf/(vehicle/imu|sim/truth)$";
+    options.ready_topics = {dds::kImu};  // ready() turns false while the IMU reader has no writer
+    options.write_csv = false;
+    mcap::WriterOptions writer_options;
+    writer_options.profile = "passiflight";
+    writer_options.library = "pf-logger";
+    auto recording = std::make_shared<McapRecording>(mcap_path, writer_options);
+    options.extra_sinks.push_back(mcap_sink_factory(recording));
+    Recorder recorder(options);
+
+    dds::Participant participant(kDomain, "pf-logger-test-realtime");
+    auto truth = participant.make_writer<pf::msg::SimTruthPubSubType>(dds::kSimTruth, dds::QosSet::Realtime);
+    fdds::DomainParticipant* native = participant.native();
+    fdds::TypeSupport imu_type(new pf::msg::ImuStatePubSubType());
+    ASSERT_EQ(imu_type.register_type(native), ReturnCode_t::RETCODE_OK);
+    fdds::Topic* imu_topic = native->create_topic(dds::kImu, imu_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    ASSERT_NE(imu_topic, nullptr);
+    fdds::Publisher* publisher = native->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    ASSERT_NE(publisher, nullptr);
+    fdds::DataWriter* imu = publisher->create_datawriter_with_profile(
+        imu_topic, dds::qos_profile_name(dds::kImu, dds::QosSet::Realtime));
+    ASSERT_NE(imu, nullptr);
+    auto write_imu = [&](int k) {
+        pf::msg::ImuState m = make_imu(1, k);
+        return imu->write(&m);
+    };
+    // "" is the default partition, the recorder's; Fast DDS 2.9 does not pass an emptied
+    // partition list on to the writer, so the way back names it.
+    auto move_publisher = [&](const char* partition) {
+        fdds::PublisherQos qos = publisher->get_qos();
+        qos.partition().clear();
+        qos.partition().push_back(partition);
+        return publisher->set_qos(qos) == ReturnCode_t::RETCODE_OK;
+    };
+
+    ASSERT_TRUE(truth.wait_for_matched(1, kGuard));
+    ASSERT_TRUE(wait_for_publication_matches(imu, 1));
+    ASSERT_TRUE(eventually([&] { return recorder.ready(); }));
+    for (int k = 0; k < kTruth; ++k) ASSERT_TRUE(truth.write(make_truth(1, k)));
+    int k = 0;
+    for (; k < kBefore; ++k) ASSERT_TRUE(write_imu(k));
+    ASSERT_TRUE(eventually([&] { return recorder.count(dds::kImu) == kBefore; }));
+
+    ASSERT_TRUE(move_publisher("pf-logger-test-hidden"));
+    // Both ends must have let go: the writer stops sending, the reader forgets the writer.
+    ASSERT_TRUE(wait_for_publication_matches(imu, 0));
+    ASSERT_TRUE(eventually([&] { return !recorder.ready(); }));
+    for (; k < kBefore + kHidden; ++k) ASSERT_TRUE(write_imu(k));
+
+    ASSERT_TRUE(move_publisher(""));
+    // A best-effort reader drops data from a writer it has not matched (again) yet.
+    ASSERT_TRUE(wait_for_publication_matches(imu, 1));
+    ASSERT_TRUE(eventually([&] { return recorder.ready(); }));
+    for (; k < kBefore + kHidden + kAfter; ++k) ASSERT_TRUE(write_imu(k));
+    ASSERT_TRUE(eventually([&] { return recorder.count(dds::kImu) == kBefore + kAfter; }));
+    ASSERT_TRUE(eventually([&] { return recorder.count(dds::kSimTruth) == kTruth; }));
+
+    // What a logger killed now leaves: completed chunks, no summary, no gap records.
+    recording->commit();
+    fs::copy_file(mcap_path, dir.path() / "killed.mcap");
+
+    recorder.finish();
+    // pf-logger's clean stop (services/logger/main.cpp).
+    recording->write_recorder_metadata(recorder.gaps(), options.qos);
+    recording->close();
+    ASSERT_EQ(publisher->delete_contained_entities(), ReturnCode_t::RETCODE_OK);
+    ASSERT_EQ(native->delete_publisher(publisher), ReturnCode_t::RETCODE_OK);
+    ASSERT_EQ(native->delete_topic(imu_topic), ReturnCode_t::RETCODE_OK);
+
+    const auto summary = read_summary(dir.path());
+    EXPECT_EQ(summary["topics"][dds::kImu]["gaps"], kHidden);
+    EXPECT_EQ(summary["topics"][dds::kImu]["count"], kBefore + kAfter);
+    EXPECT_EQ(summary["topics"][dds::kSimTruth]["gaps"], 0);
+
+    mcap::Reader reader;
+    reader.open(mcap_path);
+    const auto& metadata = reader.metadata();
+    ASSERT_EQ(metadata.count(kGapsMetadataName), 1u);
+    EXPECT_EQ(metadata.at(kGapsMetadataName),
+              (std::map<std::string, std::string>{{dds::kImu, std::to_string(kHidden)}, {dds::kSimTruth, "0"}}));
+    ASSERT_EQ(metadata.count(kRecorderMetadataName), 1u);
+    EXPECT_EQ(metadata.at(kRecorderMetadataName), (std::map<std::string, std::string>{{"qos", "realtime"}}));
+
+    const auto info = pf_bag_info_json(mcap_path);
+    ASSERT_TRUE(info.is_object());
+    EXPECT_EQ(info["topics"][dds::kImu]["gaps"], summary["topics"][dds::kImu]["gaps"]);
+    EXPECT_EQ(info["topics"][dds::kImu]["count"], summary["topics"][dds::kImu]["count"]);
+    EXPECT_EQ(info["topics"][dds::kSimTruth]["gaps"], 0);
+    EXPECT_EQ(info["recorder"]["qos"], "realtime");
+    EXPECT_TRUE(info["gaps_recorded"].get<bool>());
+    int exit_code = 0;
+    const std::string text = run_pf_bag({"info", mcap_path.string()}, exit_code);
+    EXPECT_EQ(exit_code, 0);
+    EXPECT_NE(text.find("recorder:    realtime QoS\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("gaps:        " + std::to_string(kHidden) + " samples missing"), std::string::npos) << text;
+    const auto imu_line = text.find("  " + std::string(dds::kImu) + " ");
+    ASSERT_NE(imu_line, std::string::npos) << text;
+    const std::string line = text.substr(imu_line, text.find('\n', imu_line) - imu_line);
+    const std::string gaps_column = " " + std::to_string(kHidden) + " gaps";
+    ASSERT_GT(line.size(), gaps_column.size()) << line;
+    EXPECT_EQ(line.substr(line.size() - gaps_column.size()), gaps_column) << line;
+
+    // The unfinished file is salvaged, and its gaps are unknown, not zero.
+    const auto killed = pf_bag_info_json(dir.path() / "killed.mcap");
+    ASSERT_TRUE(killed.is_object());
+    EXPECT_TRUE(killed["salvaged"].get<bool>());
+    EXPECT_FALSE(killed["gaps_recorded"].get<bool>());
+    EXPECT_FALSE(killed.contains("recorder"));
+    EXPECT_EQ(killed["topics"][dds::kImu]["count"], kBefore + kAfter);
+    EXPECT_FALSE(killed["topics"][dds::kImu].contains("gaps"));
+    EXPECT_FALSE(killed["topics"][dds::kSimTruth].contains("gaps"));
+    const std::string killed_text = run_pf_bag({"info", (dir.path() / "killed.mcap").string()}, exit_code);
+    EXPECT_EQ(exit_code, 0);
+    EXPECT_NE(killed_text.find("gaps:        not recorded (file not closed by pf-logger)\n"), std::string::npos)
+        << killed_text;
+    EXPECT_EQ(killed_text.find(" gaps\n"), std::string::npos) << killed_text;
 }
 
 TEST(Recorder, BadSetupFailsWithOneLineErrorNamingTheCause) {

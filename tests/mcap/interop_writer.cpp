@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mcap/writer.hpp"
@@ -39,6 +41,12 @@ int main(int argc, char** argv) {
         w.add_channel(imu, "/imu", "cdr", {}),
         w.add_channel(0, "/raw", "cdr", {}),
     };
+    // Plain ASCII without quotes or backslashes, so it goes into the JSON below as it is.
+    const std::vector<std::pair<std::string, std::map<std::string, std::string>>> metadata = {
+        {"interop.mid_run", {{"note", "written while a chunk was open"}, {"empty", ""}}},
+        {"passiflight.gaps", {{"/pose", "0"}, {"/imu", "17"}, {"/raw", "0"}}},
+        {"passiflight.recorder", {{"qos", "realtime"}}},
+    };
     std::ofstream json(out + ".expected.json");
     json << "{\"messages\":[\n";
     const int count = 400;
@@ -56,11 +64,25 @@ int main(int argc, char** argv) {
         b = static_cast<std::byte>((state % 4 == 0) ? (state >> 8) & 0xFF : 0x20);
       }
       w.write(ch, sequence, log_time, publish_time, data.data(), data.size());
+      // Mid-file, while a chunk is open: the record must sit between chunks, not inside one.
+      if (i == 200) w.write_metadata(metadata[0].first, metadata[0].second);
       const auto crc = crc32(0, reinterpret_cast<const Bytef*>(data.data()), static_cast<uInt>(data.size()));
       json << (i ? ",\n" : "") << "{\"channel\":" << ch << ",\"sequence\":" << sequence << ",\"log_time\":\"" << log_time
            << "\",\"publish_time\":\"" << publish_time << "\",\"size\":" << data.size() << ",\"crc32\":" << crc << "}";
     }
-    json << "\n],\"channels\":{\"" << channels[0] << "\":\"/pose\",\"" << channels[1] << "\":\"/imu\",\"" << channels[2]
+    w.write_metadata(metadata[1].first, metadata[1].second);
+    w.write_metadata(metadata[2].first, metadata[2].second);
+    json << "\n],\"metadata\":[";
+    for (size_t m = 0; m < metadata.size(); ++m) {
+      json << (m ? "," : "") << "{\"name\":\"" << metadata[m].first << "\",\"metadata\":{";
+      bool first = true;
+      for (const auto& [key, value] : metadata[m].second) {
+        json << (first ? "" : ",") << "\"" << key << "\":\"" << value << "\"";
+        first = false;
+      }
+      json << "}}";
+    }
+    json << "],\"channels\":{\"" << channels[0] << "\":\"/pose\",\"" << channels[1] << "\":\"/imu\",\"" << channels[2]
          << "\":\"/raw\"},\"schema_count\":2}\n";
     w.close();
     if (!json) throw std::runtime_error("cannot write " + out + ".expected.json");

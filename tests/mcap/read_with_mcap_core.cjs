@@ -1,7 +1,8 @@
 // Independent check of pf_mcap output with the reference TypeScript reader (@mcap/core).
 //   node read_with_mcap_core.cjs <deps_dir> <file.mcap> <expected.json>
-// McapIndexedReader validates the footer, summary CRC and chunk CRCs; the data section CRC is
-// recomputed here from the raw bytes. Exits non-zero with a one-line reason on any mismatch.
+// McapIndexedReader validates the footer, summary CRC and chunk CRCs and reads the Metadata
+// records through their summary index; the data section CRC is recomputed here from the raw
+// bytes. Exits non-zero with a one-line reason on any mismatch.
 "use strict";
 const path = require("path");
 const fs = require("fs");
@@ -74,17 +75,45 @@ async function main() {
     if (BigInt(perChannel.get(channel) || 0) !== count) fail(`channel ${channel}: statistics say ${count}, read ${perChannel.get(channel)}`);
   }
 
+  // Metadata: indexed in the summary, counted in the statistics, each index pointing at its record.
+  const wantMetadata = expected.metadata || [];
+  if (Number(stats.metadataCount) !== wantMetadata.length) fail(`statistics.metadataCount ${stats.metadataCount} != ${wantMetadata.length}`);
+  if (reader.metadataIndexes.length !== wantMetadata.length) fail(`${reader.metadataIndexes.length} metadata indexes, wrote ${wantMetadata.length}`);
+  const sameEntries = (map, object) =>
+    map.size === Object.keys(object).length && Object.entries(object).every(([k, v]) => map.get(k) === v);
+  let m = 0;
+  for await (const record of reader.readMetadata()) {
+    const want = wantMetadata[m];
+    if (!want) fail(`more metadata records than the ${wantMetadata.length} written`);
+    if (record.name !== want.name) fail(`metadata ${m}: name ${record.name} != ${want.name}`);
+    if (!sameEntries(record.metadata, want.metadata)) {
+      fail(`metadata ${m} (${want.name}): ${JSON.stringify([...record.metadata])} != ${JSON.stringify(want.metadata)}`);
+    }
+    ++m;
+  }
+  if (m !== wantMetadata.length) fail(`read ${m} metadata records, wrote ${wantMetadata.length}`);
+  for (const index of reader.metadataIndexes) {
+    for (const chunk of reader.chunkIndexes) {
+      if (index.offset >= chunk.chunkStartOffset && index.offset < chunk.chunkStartOffset + chunk.chunkLength) {
+        fail(`metadata ${index.name} at ${index.offset} lies inside the chunk at ${chunk.chunkStartOffset}`);
+      }
+    }
+  }
+
   // The streaming reader walks every record linearly (chunk CRCs validated again).
   const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true });
   stream.append(bytes);
   let streamed = 0;
+  let streamedMetadata = 0;
   for (let record; (record = stream.nextRecord()); ) {
     if (record.type === "Message") ++streamed;
+    if (record.type === "Metadata") ++streamedMetadata;
   }
   if (!stream.done()) fail("McapStreamReader did not reach the end of the file");
   if (streamed !== expected.messages.length) fail(`stream reader saw ${streamed} messages, wrote ${expected.messages.length}`);
+  if (streamedMetadata !== wantMetadata.length) fail(`stream reader saw ${streamedMetadata} metadata records, wrote ${wantMetadata.length}`);
 
-  console.log(`${path.basename(file)}: OK (${i} messages, ${reader.chunkIndexes.length} chunks, CRCs valid)`);
+  console.log(`${path.basename(file)}: OK (${i} messages, ${reader.chunkIndexes.length} chunks, ${m} metadata records, CRCs valid)`);
 }
 
 main().catch((err) => {

@@ -232,9 +232,12 @@ TEST_P(MetadataRoundTrip, SummaryIndexPointsAtEachRecordOutsideTheChunks) {
       EXPECT_FALSE(inside) << "metadata " << i << " inside the chunk at " << c.chunk_start_offset;
     }
   }
-  // The one written while a chunk was open lands before that chunk, the last ones after all.
-  EXPECT_LT(summary.metadata_indexes[0].offset, summary.chunk_indexes[0].chunk_start_offset);
-  EXPECT_GT(summary.metadata_indexes[3].offset, summary.chunk_indexes.back().chunk_start_offset);
+  // A record written while a chunk is open lands before that chunk: the first one, and the last
+  // ones, which precede the chunk close() completes.
+  const auto& chunks = summary.chunk_indexes;
+  EXPECT_LT(summary.metadata_indexes[0].offset, chunks[0].chunk_start_offset);
+  EXPECT_GT(summary.metadata_indexes[3].offset, chunks[chunks.size() - 2].chunk_start_offset);
+  EXPECT_LT(summary.metadata_indexes[3].offset, chunks.back().chunk_start_offset);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCompressions, MetadataRoundTrip,

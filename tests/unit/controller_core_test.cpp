@@ -190,6 +190,8 @@ struct Flight {
   uint64_t last_fresh_pose_ns = 0;
   bool touched_down = false;
   double touchdown_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  bool feed_accel = false;  // give the core the IMU's specific force, as a real IMU would
+  bool on_ground = false;
 
   Flight() {
     truth.position = Vector3d(0.05, -0.05, 0.95);  // off the set-point: an ideal pose at rest would repeat
@@ -219,14 +221,22 @@ struct Flight {
     if (resend_setpoint && step % 500 == 0) core.accept_setpoint(core.reference(), now_ns);  // every 1 s
     if (step % kPoseEvery == 0) send_pose();
     if (imu_on) {
-      if (const auto out = core.on_attitude(truth.orientation, truth.omega_body, now_ns)) command = *out;
+      std::optional<Vector3d> accel;
+      // What an accelerometer reads over the step that ended: thrust / true mass, or +g at rest.
+      if (feed_accel) {
+        accel = on_ground ? Vector3d(truth.orientation.conjugate() * Vector3d(0, 0, params.gravity))
+                          : Vector3d(0, 0, command.thrust / params.mass_kg);
+      }
+      if (const auto out = core.on_attitude(truth.orientation, truth.omega_body, now_ns, accel)) command = *out;
     } else {
       core.check(now_ns);
     }
     truth = sim::rk4_step(truth, {command.thrust, command.torque_body}, params, kStepNs * 1e-9);
+    on_ground = false;
     if (truth.position.z() < 0.0) {
       if (!touched_down) touchdown_speed_mps = -truth.velocity.z();
       touched_down = true;
+      on_ground = true;
       truth.position.z() = 0.0;
       truth.velocity.setZero();
     }
@@ -545,4 +555,31 @@ TEST(FailsafeConfig, RefusesUnknownKeysAndBadValuesNamingTheKey) {
   EXPECT_TRUE(
       contains(config_error("failsafe: {detect_frozen_pose: maybe}\n"), "failsafe.detect_frozen_pose"));
   EXPECT_TRUE(contains(config_error("failsafe: [1, 2]\n"), "failsafe"));
+}
+
+// The descent commands thrust from the model's mass; with the IMU's specific force fed back, a
+// vehicle heavier or lighter than the model still comes down softly (with the commanded thrust
+// alone, +5 % mass landed at 1.04 m/s), and a vehicle resting on the ground (accelerometer at
+// +g) is recognised as landed without relying on the dead-reckoned height.
+TEST(ControllerCoreFailsafe, MeasuredAccelerationKeepsTheDescentSoftDespiteAMassError) {
+  // Beyond about descent_accel_mps2 / g (10 %) the model error alone uses up the allowed
+  // vertical acceleration: the clamp, not the estimate, then limits the landing.
+  for (const double mass_factor : {0.92, 0.95, 1.05}) {
+    SCOPED_TRACE(mass_factor);
+    Flight f;
+    f.params.mass_kg *= mass_factor;
+    f.feed_accel = true;
+    f.run_for(4.0);
+    ASSERT_EQ(f.core.mode(), controller::Mode::Flying);
+    EXPECT_NEAR(f.truth.position.z(), 1.0, 0.15);  // no integrator: a mass error offsets the hover
+    f.feed = PoseFeed::Stopped;
+    const double deadline = f.t() + 15.0;
+    while (!f.core.landed() && f.t() < deadline) f.run_step();
+    EXPECT_TRUE(f.core.landed()) << f.core.mode_reason();
+    EXPECT_TRUE(f.touched_down);
+    EXPECT_LT(f.touchdown_speed_mps, f.core.failsafe_config().descent_speed_mps + 0.2);
+    f.run_for(0.1);
+    EXPECT_EQ(f.command.thrust, 0.0);
+    EXPECT_EQ(f.truth.position.z(), 0.0);
+  }
 }

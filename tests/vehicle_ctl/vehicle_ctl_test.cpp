@@ -213,6 +213,41 @@ TEST(VehicleCtlReport, NoVehicleAndUnconfirmedKillSayWhatHappened) {
   EXPECT_EQ(exit_code(r), 1);
 }
 
+TEST(VehicleCtlReport, AnArmedVehicleWithAnIdleControllerIsNotASuccess) {
+  EXPECT_EQ(controller_answer(std::nullopt), ControllerAnswer::NotHeard);
+  EXPECT_EQ(controller_answer(controller(pf::msg::MODE_FLYING, true, "")), ControllerAnswer::Flying);
+  EXPECT_EQ(controller_answer(controller(pf::msg::MODE_FAILSAFE, true, "IMU lost")),
+            ControllerAnswer::NotFlying);
+
+  ControlReport r;
+  r.sent = true;
+  r.outcome = Outcome::Confirmed;
+  r.latest = status(pf::msg::ARMING_ARMED, "ARM from op: armed");
+  r.controller_status = controller(pf::msg::MODE_IDLE, true, "not armed");
+  r.controller = controller_answer(r.controller_status);
+  EXPECT_EQ(exit_code(r), 1);
+  EXPECT_EQ(
+      report_text(r),
+      "vehicle 1 armed, but the controller did not take the ARM within 5 s: controller IDLE: not armed");
+  EXPECT_EQ(report_json(r)["result"], "controller-not-flying");
+  EXPECT_EQ(report_json(r)["controller"]["mode"], "IDLE");
+
+  r.controller_status = controller(pf::msg::MODE_FLYING, true, "");
+  r.controller = controller_answer(r.controller_status);
+  EXPECT_EQ(exit_code(r), 0);
+  EXPECT_EQ(report_text(r), "armed");
+  // No controller status heard: the vehicle's word stands.
+  r.controller_status.reset();
+  r.controller = ControllerAnswer::NotHeard;
+  EXPECT_EQ(exit_code(r), 0);
+  // Only ARM waits for the controller.
+  r.action = Action::Kill;
+  r.latest = status(pf::msg::ARMING_KILLED, "KILL");
+  r.controller_status = controller(pf::msg::MODE_FLYING, true, "");
+  r.controller = ControllerAnswer::NotFlying;
+  EXPECT_EQ(exit_code(r), 0);
+}
+
 TEST(VehicleCtlReadiness, SaysWhatIsMissing) {
   QuietVehicle v(pf::vehicle::SafetyConfig{});
   const std::string no_command = readiness_text(published(v, 0), std::nullopt, 2.0, 30.0);

@@ -1,14 +1,18 @@
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
+#include <system_error>
 
 #include <nlohmann/json.hpp>
 
 #include "bag_commands.hpp"
+#include "logger/mcap_sink.hpp"
 #include "mcap/reader.hpp"
 
 namespace pf::bag {
@@ -18,7 +22,34 @@ namespace {
 struct TopicStats {
     std::string type;
     std::uint64_t count = 0;
+    std::optional<std::uint64_t> gaps;  // only from pf-logger's passiflight.gaps record
 };
+
+// What pf-logger writes when it stops cleanly (logger/mcap_sink.hpp). A file it did not close
+// (killed, or recorded before the records existed) has none of it, and that is what gets shown:
+// an absent count is never reported as 0.
+struct RecorderMetadata {
+    bool has_gaps = false;
+    std::map<std::string, std::uint64_t> gaps;  // topic -> samples missing
+    std::string qos;                            // empty: not recorded
+};
+
+RecorderMetadata recorder_metadata(const std::map<std::string, std::map<std::string, std::string>>& metadata) {
+    RecorderMetadata out;
+    if (const auto it = metadata.find(logger::kGapsMetadataName); it != metadata.end()) {
+        out.has_gaps = true;
+        for (const auto& [topic, text] : it->second) {
+            std::uint64_t n = 0;
+            const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), n);
+            // A value that is not a count is left out rather than guessed.
+            if (error == std::errc() && end == text.data() + text.size() && !text.empty()) out.gaps[topic] = n;
+        }
+    }
+    if (const auto it = metadata.find(logger::kRecorderMetadataName); it != metadata.end()) {
+        if (const auto qos = it->second.find("qos"); qos != it->second.end()) out.qos = qos->second;
+    }
+    return out;
+}
 
 std::string utc_text(std::uint64_t ns) {
     const std::time_t seconds = static_cast<std::time_t>(ns / 1'000'000'000ull);
@@ -42,8 +73,10 @@ bool ends_with_magic(const std::filesystem::path& file) {
     return ok && std::equal(std::begin(tail), std::end(tail), std::begin(magic));
 }
 
-void print_summary(const std::filesystem::path& file, const mcap::Summary& summary, std::uint64_t file_size,
+void print_summary(const std::filesystem::path& file, const mcap::Reader& reader, std::uint64_t file_size,
                    bool json, std::ostream& out, const mcap::RecoveryReport* salvage) {
+    const mcap::Summary& summary = reader.summary();
+    const RecorderMetadata recorder = recorder_metadata(reader.metadata());
     const auto& stats = summary.statistics;
     std::map<std::string, TopicStats> topics;
     for (const auto& [id, channel] : summary.channels) {
@@ -52,7 +85,10 @@ void print_summary(const std::filesystem::path& file, const mcap::Summary& summa
         t.type = schema == summary.schemas.end() ? "" : schema->second.name;
         const auto n = stats.channel_message_counts.find(id);
         t.count += n == stats.channel_message_counts.end() ? 0 : n->second;
+        if (const auto g = recorder.gaps.find(channel.topic); g != recorder.gaps.end()) t.gaps = g->second;
     }
+    std::uint64_t total_gaps = 0;
+    for (const auto& [topic, n] : recorder.gaps) total_gaps += n;
     std::map<std::string, std::uint64_t> compressions;
     for (const auto& chunk : summary.chunk_indexes) ++compressions[chunk.compression.empty() ? "none" : chunk.compression];
     const double duration_s =
@@ -73,9 +109,12 @@ void print_summary(const std::filesystem::path& file, const mcap::Summary& summa
             j["salvage"] = {{"chunks", salvage->chunks_salvaged}, {"messages", salvage->messages_salvaged},
                             {"stop_offset", salvage->stop_offset}, {"stop_reason", salvage->stop_reason}};
         }
+        j["gaps_recorded"] = recorder.has_gaps;
+        if (!recorder.qos.empty()) j["recorder"] = {{"qos", recorder.qos}};
         for (const auto& [topic, t] : topics) {
             j["topics"][topic] = {{"type", t.type}, {"count", t.count},
                                   {"rate_hz", duration_s > 0 ? static_cast<double>(t.count) / duration_s : 0.0}};
+            if (t.gaps) j["topics"][topic]["gaps"] = *t.gaps;
         }
         out << j.dump() << '\n';
         return;
@@ -95,12 +134,26 @@ void print_summary(const std::filesystem::path& file, const mcap::Summary& summa
         out << "end:         " << utc_text(stats.message_end_time) << " (" << stats.message_end_time << " ns)\n";
     }
     out << "messages:    " << stats.message_count << '\n';
+    if (!recorder.qos.empty()) out << "recorder:    " << recorder.qos << " QoS\n";
+    if (recorder.has_gaps) {
+        out << "gaps:        " << total_gaps << " samples missing from the writers' sequence numbers\n";
+    } else if (salvage != nullptr) {
+        out << "gaps:        not recorded (file not closed by pf-logger)\n";
+    } else {
+        out << "gaps:        not recorded (no passiflight.gaps metadata: an older pf-logger or another writer)\n";
+    }
     out << "topics:\n";
     for (const auto& [topic, t] : topics) {
-        std::snprintf(line, sizeof line, "  %-22s %-26s %10llu msgs %10.2f Hz\n", topic.c_str(), t.type.c_str(),
+        std::snprintf(line, sizeof line, "  %-22s %-26s %10llu msgs %10.2f Hz", topic.c_str(), t.type.c_str(),
                       static_cast<unsigned long long>(t.count),
                       duration_s > 0 ? static_cast<double>(t.count) / duration_s : 0.0);
         out << line;
+        if (recorder.has_gaps) {
+            const std::string gaps = t.gaps ? std::to_string(*t.gaps) : "-";
+            std::snprintf(line, sizeof line, " %8s gaps", gaps.c_str());
+            out << line;
+        }
+        out << '\n';
     }
 }
 
@@ -126,7 +179,7 @@ int run_info(const std::filesystem::path& file, bool json, std::ostream& out) {
         reader.open(file);
         // Reading every chunk is what checks their CRCs; a recording of a flight is small enough.
         reader.for_each_message([](const mcap::MessageView&) {});
-        print_summary(file, reader.summary(), file_size, json, out, nullptr);
+        print_summary(file, reader, file_size, json, out, nullptr);
         return 0;
     } catch (const mcap::FormatError& e) {
         if (ends_with_magic(file)) {
@@ -148,7 +201,7 @@ int run_info(const std::filesystem::path& file, bool json, std::ostream& out) {
                   << " has no summary/footer (writer did not finish); salvaged " << report.chunks_salvaged
                   << " chunks, " << report.messages_salvaged << " messages; scan stopped at offset "
                   << report.stop_offset << ": " << report.stop_reason << '\n';
-        print_summary(file, reader.summary(), file_size, json, out, &report);
+        print_summary(file, reader, file_size, json, out, &report);
         std::filesystem::remove(rebuilt, error);
         return 0;
     } catch (const std::exception& e) {

@@ -16,12 +16,13 @@ constexpr auto kProgressPeriod = std::chrono::seconds(1);
 // controller, recorder) before sending: the topic is volatile, so a reader that matches later
 // never sees the sample. Re-sending (below) covers one that takes longer still.
 constexpr milliseconds kMatchSettle{250};
-// A KILL is repeated often: it must land even if the vehicle's reader matched late.
-constexpr milliseconds kKillResend{200};
+// KILL and ARM are repeated often while unanswered: a KILL must land even if the vehicle's reader
+// matched late, and an ARM must reach a controller whose reader did.
+constexpr milliseconds kFastResend{200};
 constexpr milliseconds kResend{1000};
 // `status` without --watch: the controller publishes its status only while its position loop
 // runs, best effort, so it gets this long after the vehicle's.
-constexpr milliseconds kControllerGrace{1000};
+constexpr milliseconds kStatusControllerGrace{1000};
 
 Clock::duration seconds(double s) { return std::chrono::duration_cast<Clock::duration>(duration<double>(s)); }
 double since(Clock::time_point t) { return duration<double>(Clock::now() - t).count(); }
@@ -94,29 +95,43 @@ ControlReport control(Action action, const Options& o) {
   report.latest = before.vehicle;
   report.sent = link.send(action, o.sender, true);
   const auto sent_at = Clock::now();
-  const auto resend = action == Action::Kill ? kKillResend : kResend;
+  const auto resend = action == Action::Disarm ? kResend : kFastResend;
   auto next_send = sent_at + resend;
+  // arm: once the vehicle confirmed, the controller gets at least kControllerGraceS to confirm too.
+  auto end = deadline;
+  bool vehicle_confirmed = false;
   for (;;) {
     const auto snap = link.snapshot();
+    const auto now = Clock::now();
     // Only statuses heard after sending can answer this control.
     if (snap.vehicle_count > before.vehicle_count) {
       report.latest = snap.vehicle;
       report.outcome = judge.judge(*snap.vehicle, since(sent_at));
-      if (report.outcome != Outcome::Pending) break;
+      if (report.outcome == Outcome::Refused) break;
     }
-    const auto now = Clock::now();
+    if (report.outcome == Outcome::Confirmed) {
+      if (action != Action::Arm) break;
+      if (!vehicle_confirmed) end = std::max(deadline, now + seconds(kControllerGraceS));
+      vehicle_confirmed = true;
+      report.controller_status = snap.controller;
+      report.controller = controller_answer(snap.controller);
+      if (report.controller == ControllerAnswer::Flying) break;
+      // No controller status at all: a controller that publishes none (or none yet, without
+      // poses) cannot be waited for; the vehicle's word stands.
+      if (report.controller == ControllerAnswer::NotHeard && now >= end) break;
+    }
     if (pf::dds::StopSignal::requested()) {
       report.interrupted = true;
       break;
     }
-    if (now >= deadline) break;
+    if (now >= end) break;
     if (now >= next_send) {
       // The same request again (same seq): ARM, DISARM and KILL are idempotent for the vehicle
       // and the controller, and a reader that matched after the first send gets it now.
       report.sent = link.send(action, o.sender, false) || report.sent;
       next_send += resend;
     }
-    link.wait_update(snap.updates, std::min(deadline, next_send));
+    link.wait_update(snap.updates, std::min(end, next_send));
   }
   return report;
 }
@@ -135,7 +150,7 @@ int run_status(const Options& o) {
   if (!o.watch) {
     const bool heard = link.wait_vehicle(start + seconds(o.timeout_s));
     if (heard) {
-      const auto grace_end = Clock::now() + kControllerGrace;
+      const auto grace_end = Clock::now() + kStatusControllerGrace;
       for (auto snap = link.snapshot();
            !snap.controller && Clock::now() < grace_end && !pf::dds::StopSignal::requested();
            snap = link.snapshot()) {

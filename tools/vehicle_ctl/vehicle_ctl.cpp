@@ -123,7 +123,21 @@ Outcome Judge::judge(const pf::msg::VehicleStatus& status, double since_sent_s) 
   return !same_as_before || since_sent_s >= kRepeatedRefusalGraceS ? Outcome::Refused : Outcome::Pending;
 }
 
-int exit_code(const ControlReport& report) { return report.outcome == Outcome::Confirmed ? 0 : 1; }
+ControllerAnswer controller_answer(const std::optional<pf::msg::ControllerStatus>& status) {
+  if (!status) return ControllerAnswer::NotHeard;
+  return status->mode() == pf::msg::MODE_FLYING ? ControllerAnswer::Flying : ControllerAnswer::NotFlying;
+}
+
+namespace {
+bool controller_left_behind(const ControlReport& r) {
+  return r.action == Action::Arm && r.outcome == Outcome::Confirmed &&
+         r.controller == ControllerAnswer::NotFlying;
+}
+}  // namespace
+
+int exit_code(const ControlReport& report) {
+  return report.outcome == Outcome::Confirmed && !controller_left_behind(report) ? 0 : 1;
+}
 
 std::string no_vehicle_text(uint32_t vehicle, uint32_t domain, double waited_s) {
   return "no vehicle " + std::to_string(vehicle) + " on domain " + std::to_string(domain) +
@@ -133,6 +147,7 @@ std::string no_vehicle_text(uint32_t vehicle, uint32_t domain, double waited_s) 
 namespace {
 
 const char* result_name(const ControlReport& r) {
+  if (controller_left_behind(r)) return "controller-not-flying";
   switch (r.outcome) {
     case Outcome::Confirmed:
       return arming_name(wanted_arming(r.action));
@@ -151,6 +166,12 @@ const char* result_name(const ControlReport& r) {
 std::string report_text(const ControlReport& r) {
   const std::string control = control_name(r.action);
   const std::string vehicle = "vehicle " + std::to_string(r.vehicle);
+  if (controller_left_behind(r)) {
+    std::string text = vehicle + " armed, but the controller did not take the ARM within " +
+                       seconds_text(r.timeout_s) + ": controller " + mode_name(r.controller_status->mode());
+    const std::string reason = r.controller_status->mode_reason().to_string();
+    return reason.empty() ? text : text + ": " + reason;
+  }
   switch (r.outcome) {
     case Outcome::Confirmed:
       return arming_name(wanted_arming(r.action));
@@ -183,6 +204,7 @@ nlohmann::json report_json(const ControlReport& r) {
   out["domain"] = r.domain;
   out["message"] = report_text(r);
   out["status"] = r.latest ? vehicle_json(*r.latest) : nlohmann::json(nullptr);
+  out["controller"] = r.controller_status ? controller_json(*r.controller_status) : nlohmann::json(nullptr);
   return out;
 }
 

@@ -48,6 +48,16 @@ class Judge {
   std::optional<std::string> reason_before_;
 };
 
+// ARM goes to the controller too (IDLE/FAILSAFE -> FLYING). A controller whose reader matched
+// after the ARM was sent never gets it, and an armed vehicle then flies on an idle controller, so
+// `arm` also waits for the controller's status to say FLYING when a controller status is heard.
+enum class ControllerAnswer : uint8_t { NotHeard, Flying, NotFlying };
+ControllerAnswer controller_answer(const std::optional<pf::msg::ControllerStatus>& status);
+
+// After the vehicle confirmed an ARM, how long to listen for a controller status before taking
+// the vehicle's word alone (it is best effort, published with each position-loop update).
+inline constexpr double kControllerGraceS = 1.0;
+
 // How one arm / disarm / kill ended, and what it prints.
 struct ControlReport {
   Action action = Action::Arm;
@@ -59,9 +69,12 @@ struct ControlReport {
   bool interrupted = false;                      // Ctrl-C / SIGTERM before an answer
   Outcome outcome = Outcome::Pending;            // Pending at the end: not confirmed in time
   std::optional<pf::msg::VehicleStatus> latest;  // the latest vehicle status heard
+  // arm only: the controller's answer (NotHeard for disarm and kill) and its latest status.
+  ControllerAnswer controller = ControllerAnswer::NotHeard;
+  std::optional<pf::msg::ControllerStatus> controller_status;
 };
 
-int exit_code(const ControlReport& report);  // 0 confirmed, else 1
+int exit_code(const ControlReport& report);  // 0 confirmed (arm: and no controller left behind), else 1
 std::string report_text(const ControlReport& report);
 nlohmann::json report_json(const ControlReport& report);
 
