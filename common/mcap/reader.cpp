@@ -235,8 +235,8 @@ void Reader::read_summary(uint64_t footer_offset, uint64_t header_end, uint64_t 
         MetadataIndex m = parse_metadata_index(r);
         if (m.offset < header_end || m.length < kRecordPrefixSize || m.offset > data_limit_ ||
             m.length > data_limit_ - m.offset) {
-          throw FormatError(at, "metadata index \"" + m.name + "\" points at [" + std::to_string(m.offset) + ", +" +
-                                    std::to_string(m.length) + ") outside the data section");
+          throw FormatError(at, "metadata index \"" + m.name + "\" points at [" + std::to_string(m.offset) +
+                                    ", +" + std::to_string(m.length) + ") outside the data section");
         }
         summary_.metadata_indexes.push_back(std::move(m));
         break;
@@ -293,28 +293,32 @@ void Reader::rebuild_summary() {
 void Reader::read_indexed_metadata() {
   for (const auto& index : summary_.metadata_indexes) {
     const Bytes record = file_->read(index.offset, index.length, "metadata record");
-    ByteReader pr(std::span<const std::byte>(record).first(kRecordPrefixSize), index.offset, "metadata record");
+    ByteReader pr(std::span<const std::byte>(record).first(kRecordPrefixSize), index.offset,
+                  "metadata record");
     const uint8_t opcode = pr.u8("opcode");
     if (opcode != kMetadata) {
-      throw FormatError(index.offset, "metadata index \"" + index.name + "\" points at a " + opcode_name(opcode) +
-                                          " record, not a metadata record");
+      throw FormatError(index.offset, "metadata index \"" + index.name + "\" points at a " +
+                                          opcode_name(opcode) + " record, not a metadata record");
     }
     const uint64_t length = pr.u64("length");
     if (length != index.length - kRecordPrefixSize) {
-      throw FormatError(index.offset, "metadata record length " + std::to_string(length) + " disagrees with its index (" +
+      throw FormatError(index.offset, "metadata record length " + std::to_string(length) +
+                                          " disagrees with its index (" +
                                           std::to_string(index.length - kRecordPrefixSize) + ")");
     }
-    ByteReader r(std::span<const std::byte>(record).subspan(kRecordPrefixSize), index.offset + kRecordPrefixSize,
-                 "metadata record");
+    ByteReader r(std::span<const std::byte>(record).subspan(kRecordPrefixSize),
+                 index.offset + kRecordPrefixSize, "metadata record");
     Metadata m = parse_metadata(r);
     if (m.name != index.name) {
-      throw FormatError(index.offset, "metadata record \"" + m.name + "\" is indexed as \"" + index.name + "\"");
+      throw FormatError(index.offset,
+                        "metadata record \"" + m.name + "\" is indexed as \"" + index.name + "\"");
     }
     metadata_records_.push_back(std::move(m));
   }
   // Metadata Index records are optional; a writer that counted more metadata than it indexed
   // leaves the rest to be found in the data section.
-  if (summary_.has_statistics_record && summary_.statistics.metadata_count > summary_.metadata_indexes.size()) {
+  if (summary_.has_statistics_record &&
+      summary_.statistics.metadata_count > summary_.metadata_indexes.size()) {
     scan_metadata();
   }
 }
@@ -324,7 +328,9 @@ void Reader::scan_metadata() {
   MetadataCollector collector(metadata_records_);
   WalkProgress progress;
   walk_data_section(*file_, data_limit_, collector, progress);
-  if (!progress.data_end_found) throw FormatError(progress.record_offset, "data section ends without a DataEnd record");
+  if (!progress.data_end_found) {
+    throw FormatError(progress.record_offset, "data section ends without a DataEnd record");
+  }
 }
 
 void Reader::for_each_message(const MessageCallback& callback) const {

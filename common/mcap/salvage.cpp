@@ -93,7 +93,9 @@ class Rewriter : public DataVisitor {
   void on_message(const MessageView& m) override {
     writer_.write(channel_ids_.at(m.channel_id), m.sequence, m.log_time, m.publish_time, m.data.data(), m.data.size());
   }
-  void on_metadata(const Metadata& m, const MetadataIndex&) override { writer_.write_metadata(m.name, m.metadata); }
+  void on_metadata(const Metadata& m, const MetadataIndex&) override {
+    writer_.write_metadata(m.name, m.metadata);
+  }
   void finish() {
     if (!writer_.is_open()) writer_.open(out_, options_);  // header itself was unreadable
     writer_.close();

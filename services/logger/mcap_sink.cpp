@@ -124,7 +124,8 @@ void McapRecording::commit() {
     if (writer_.is_open()) writer_.finish_chunk();
 }
 
-void McapRecording::write_recorder_metadata(const std::map<std::string, std::uint64_t>& gaps, dds::QosSet qos) {
+void McapRecording::write_recorder_metadata(const std::map<std::string, std::uint64_t>& gaps,
+                                            dds::QosSet qos) {
     std::map<std::string, std::string> gap_text;
     for (const auto& [topic, n] : gaps) gap_text[topic] = std::to_string(n);
     // The Writer puts both between chunks right away; samples still queued follow in later chunks.

@@ -161,6 +161,9 @@ class FaultRun {
   bool wait(const std::function<bool(const Snapshot&)>& done, std::optional<Service> except) {
     return observer_.wait_for(done, kStateTimeout, alive(except));
   }
+  bool wait_fired(const std::shared_ptr<const Trigger>& t, std::optional<Service> except) {
+    return observer_.wait_fired(t, kStateTimeout, alive(except));
+  }
 
   static bool above(const Snapshot& s, double z) { return s.truth && s.truth->position()[2] > z; }
   static bool flying(const Snapshot& s) {
@@ -248,14 +251,14 @@ class FaultRun {
   // Controller gone: the vehicle cuts thrust within its command timeout (plus what a loaded machine
   // adds), reports the commands stale, and disarms later.
   void expect_vehicle_cut() {
-    ASSERT_TRUE(wait([&](const Snapshot&) { return observer_.read(cut_).fired_at.has_value(); }, case_.target))
+    ASSERT_TRUE(wait_fired(cut_, case_.target))
         << "thrust never cut after the commands stopped" << state();
     const Trigger cut = observer_.read(cut_);
     const double cut_s = std::chrono::duration<double>(*cut.fired_at - fault_at_).count();
     EXPECT_LE(cut_s, kCommandTimeoutS + kLoadedMarginS) << "thrust cut " << cut_s << " s after the signal";
-    ASSERT_TRUE(wait([&](const Snapshot&) { return observer_.read(stale_).fired_at.has_value(); }, case_.target))
+    ASSERT_TRUE(wait_fired(stale_, case_.target))
         << "the vehicle status never said motors off, commands stale" << state();
-    ASSERT_TRUE(wait([&](const Snapshot&) { return observer_.read(disarmed_).fired_at.has_value(); }, case_.target))
+    ASSERT_TRUE(wait_fired(disarmed_, case_.target))
         << "the vehicle never disarmed after the stale commands" << state();
     const Trigger stale = observer_.read(stale_), disarmed = observer_.read(disarmed_);
     EXPECT_NE(stale.what.find("stale"), std::string::npos) << "cut reason: " << stale.what;
@@ -321,8 +324,7 @@ class FaultRun {
             << "no flight again after the " << name(case_.target) << " rejoined and a new ARM" << state();
         break;
       case Service::Setpoint:
-        ASSERT_TRUE(wait([&](const Snapshot&) { return observer_.read(rejoined_setpoint).fired_at.has_value(); },
-                         std::nullopt))
+        ASSERT_TRUE(wait_fired(rejoined_setpoint, std::nullopt))
             << "no set-point from the rejoined publisher" << state();
         ASSERT_TRUE(wait(
             [](const Snapshot& s) { return flying(s) && s.controller->mode_reason().to_string().empty(); },
@@ -347,7 +349,7 @@ class FaultRun {
     if (case_.target == Service::Setpoint || case_.target == Service::Logger) {
       // The flight just goes on: at the set-point once it has been in force a while, no failsafe.
       const uint64_t samples = observer_.watch().distance_samples;
-      ASSERT_TRUE(observer_.wait_for([&](const Snapshot&) { return observer_.watch().distance_samples > samples + 250; },
+      ASSERT_TRUE(observer_.wait_for([&](const Snapshot& s) { return s.watch.distance_samples > samples + 250; },
                                      kStateTimeout, alive()))
           << "no settled flight after the rejoin" << state();
       expect_tracking("around the rejoin");

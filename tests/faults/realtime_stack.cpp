@@ -297,7 +297,7 @@ Observer::Observer(int domain)
         std::lock_guard lock(mutex_);
         snap_.vehicle = v;
         ++snap_.vehicle_statuses;
-        if (v.arming() != pf::msg::ARMING_ARMED) watch_.disarmed_seen = true;
+        if (v.arming() != pf::msg::ARMING_ARMED) snap_.watch.disarmed_seen = true;
         fire(vehicle_probes_, v, v.reason().to_string(), now);
         changed();
       },
@@ -311,8 +311,8 @@ Observer::Observer(int domain)
         ++snap_.controller_statuses;
         if (c.mode() == pf::msg::MODE_FAILSAFE) {
           ++snap_.failsafe_statuses;
-          if (!watch_.failsafe_seen) watch_.first_failsafe_reason = c.mode_reason().to_string();
-          watch_.failsafe_seen = true;
+          if (!snap_.watch.failsafe_seen) snap_.watch.first_failsafe_reason = c.mode_reason().to_string();
+          snap_.watch.failsafe_seen = true;
         }
         fire(controller_probes_, c, "mode " + std::to_string(c.mode()) + ": " + c.mode_reason().to_string(), now);
         changed();
@@ -378,15 +378,15 @@ void Observer::on_truth(const pf::msg::SimTruth& t) {
   std::lock_guard lock(mutex_);
   snap_.truth = t;
   ++snap_.truths;
-  watch_.max_descent_mps = std::max(watch_.max_descent_mps, -t.velocity()[2]);
-  watch_.max_tilt_deg = std::max(watch_.max_tilt_deg, tilt_deg(t.orientation()));
+  snap_.watch.max_descent_mps = std::max(snap_.watch.max_descent_mps, -t.velocity()[2]);
+  snap_.watch.max_tilt_deg = std::max(snap_.watch.max_tilt_deg, tilt_deg(t.orientation()));
   if (snap_.setpoint && snap_.setpoint_changed_at && now >= *snap_.setpoint_changed_at + settle_) {
     const auto& p = t.position();
     const auto& r = snap_.setpoint->position();
     const double d = std::sqrt((p[0] - r[0]) * (p[0] - r[0]) + (p[1] - r[1]) * (p[1] - r[1]) +
                                (p[2] - r[2]) * (p[2] - r[2]));
-    watch_.max_distance_m = std::max(watch_.max_distance_m, d);
-    ++watch_.distance_samples;
+    snap_.watch.max_distance_m = std::max(snap_.watch.max_distance_m, d);
+    ++snap_.watch.distance_samples;
   }
   fire(truth_probes_, t, "z " + std::to_string(t.position()[2]) + ", thrust " + std::to_string(t.thrust()), now);
   changed();
@@ -455,15 +455,17 @@ bool Observer::wait_for(const std::function<bool(const Snapshot&)>& done, Second
   }
 }
 
+bool Observer::wait_fired(const std::shared_ptr<const Trigger>& trigger, Seconds timeout,
+                          const std::function<bool()>& keep_going) {
+  // Triggers change only under the lock that wait_for holds while it asks.
+  return wait_for([&trigger](const Snapshot&) { return trigger->fired_at.has_value(); }, timeout, keep_going);
+}
+
 void Observer::reset_watch(Seconds settle) {
   std::lock_guard lock(mutex_);
-  watch_ = Watch{};
+  snap_.watch = Watch{};
   settle_ = std::chrono::duration_cast<Clock::duration>(settle);
 }
 
-Watch Observer::watch() const {
-  std::lock_guard lock(mutex_);
-  return watch_;
-}
 
 }  // namespace pf::test::rt

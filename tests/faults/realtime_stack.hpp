@@ -124,20 +124,6 @@ class RealtimeStack {
 // Tilt of body z from world z [deg], from a (w, x, y, z) quaternion.
 double tilt_deg(const std::array<double, 4>& q);
 
-// What the observer has heard so far. Times are arrival times on the steady clock.
-struct Snapshot {
-  std::optional<pf::msg::SimTruth> truth;
-  std::optional<pf::msg::VehicleStatus> vehicle;
-  std::optional<pf::msg::ControllerStatus> controller;
-  std::optional<pf::msg::Setpoint> setpoint;
-  uint64_t truths = 0, vehicle_statuses = 0, controller_statuses = 0, setpoints = 0, poses = 0, commands = 0;
-  std::optional<Clock::time_point> last_pose_at, last_command_at;
-  std::optional<pf::msg::ActuatorCommand> command;
-  std::map<std::string, pf::msg::NodeHealth> health;  // latest per node
-  uint64_t failsafe_statuses = 0;                     // controller statuses in MODE_FAILSAFE
-  std::optional<Clock::time_point> setpoint_changed_at;  // a set-point with a new position arrived
-};
-
 // Extremes over the truth and statuses since reset_watch().
 struct Watch {
   double max_descent_mps = 0.0;  // largest -v_z
@@ -151,6 +137,22 @@ struct Watch {
   bool disarmed_seen = false;  // a vehicle status not armed
   std::string first_failsafe_reason;
 };
+
+// What the observer has heard so far. Times are arrival times on the steady clock.
+struct Snapshot {
+  std::optional<pf::msg::SimTruth> truth;
+  std::optional<pf::msg::VehicleStatus> vehicle;
+  std::optional<pf::msg::ControllerStatus> controller;
+  std::optional<pf::msg::Setpoint> setpoint;
+  uint64_t truths = 0, vehicle_statuses = 0, controller_statuses = 0, setpoints = 0, poses = 0, commands = 0;
+  std::optional<Clock::time_point> last_pose_at, last_command_at;
+  std::optional<pf::msg::ActuatorCommand> command;
+  std::map<std::string, pf::msg::NodeHealth> health;  // latest per node
+  uint64_t failsafe_statuses = 0;                     // controller statuses in MODE_FAILSAFE
+  std::optional<Clock::time_point> setpoint_changed_at;  // a set-point with a new position arrived
+  Watch watch;                                           // since the last reset_watch()
+};
+
 
 // A one-shot probe: the arrival time of the first sample satisfying a predicate.
 struct Trigger {
@@ -168,13 +170,17 @@ class Observer {
 
   Snapshot snapshot() const;
   // Waits until `done(snapshot)` holds, re-checking on every sample and at least every 20 ms. Stops
-  // early (false) once `keep_going()` (if given) is false, or after `timeout`.
+  // early (false) once `keep_going()` (if given) is false, or after `timeout`. `done` runs under the
+  // observer's lock: it must not call back into the observer.
   bool wait_for(const std::function<bool(const Snapshot&)>& done, Seconds timeout,
                 const std::function<bool()>& keep_going = {});
+  // Waits (like wait_for) until the trigger has fired.
+  bool wait_fired(const std::shared_ptr<const Trigger>& trigger, Seconds timeout,
+                  const std::function<bool()>& keep_going = {});
 
   // Starts a new Watch; distances count from `settle` after each change of the set-point.
   void reset_watch(Seconds settle = Seconds(3.0));
-  Watch watch() const;
+  Watch watch() const { return snapshot().watch; }
 
   // One-shot probes, evaluated in the DDS callback on each sample as it arrives.
   using TruthProbe = std::function<bool(const pf::msg::SimTruth&)>;
@@ -210,7 +216,6 @@ class Observer {
   std::condition_variable cv_;
   uint64_t version_ = 0;
   Snapshot snap_;
-  Watch watch_;
   Clock::duration settle_{};
   Probes<pf::msg::SimTruth> truth_probes_;
   Probes<pf::msg::VehicleStatus> vehicle_probes_;

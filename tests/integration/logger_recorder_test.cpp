@@ -544,7 +544,8 @@ TEST(Recorder, TopicFilterLimitsFilesAndReadinessWaitsForWriters) {
 }
 
 // `pf-bag ARGS...` (built beside pf-logger): its stdout; stderr goes to `err` if given.
-std::string run_pf_bag(const std::vector<std::string>& args, int& exit_code, const fs::path& err = "/dev/null") {
+std::string run_pf_bag(const std::vector<std::string>& args, int& exit_code,
+                       const fs::path& err = "/dev/null") {
     const fs::path exe = fs::path(PF_LOGGER_EXE).parent_path() / "pf-bag";
     EXPECT_TRUE(fs::exists(exe)) << exe << " is missing: build the pf-bag target too";
     std::string command = "'" + exe.string() + "'";
@@ -573,7 +574,8 @@ nlohmann::json pf_bag_info_json(const fs::path& file) {
 bool wait_for_publication_matches(eprosima::fastdds::dds::DataWriter* writer, int n) {
     return eventually([&] {
         eprosima::fastdds::dds::PublicationMatchedStatus status;
-        return writer->get_publication_matched_status(status) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+        using eprosima::fastrtps::types::ReturnCode_t;
+        return writer->get_publication_matched_status(status) == ReturnCode_t::RETCODE_OK &&
                status.current_count == n;
     });
 }
@@ -583,7 +585,8 @@ bool wait_for_publication_matches(eprosima::fastdds::dds::DataWriter* writer, in
 // of the recorder matches it. The IMU writer's publisher moves to a DDS partition the recorder's
 // subscriber is not in, writes kHidden samples (each takes a sequence number; volatile
 // durability never resends them), and moves back, so the recorder sees that writer's sequence
-// numbers jump by exactly kHidden. pf/sim/truth on the same participant loses nothing.
+// numbers jump by exactly kHidden. pf/sim/truth, a few samples on the same participant with
+// nothing hidden, is the topic whose count must be 0.
 TEST(Recorder, RealtimeGapsReachSummaryMcapMetadataAndPfBag) {
     namespace fdds = eprosima::fastdds::dds;
     using eprosima::fastrtps::types::ReturnCode_t;
@@ -609,7 +612,8 @@ TEST(Recorder, RealtimeGapsReachSummaryMcapMetadataAndPfBag) {
     fdds::DomainParticipant* native = participant.native();
     fdds::TypeSupport imu_type(new pf::msg::ImuStatePubSubType());
     ASSERT_EQ(imu_type.register_type(native), ReturnCode_t::RETCODE_OK);
-    fdds::Topic* imu_topic = native->create_topic(dds::kImu, imu_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* imu_topic =
+        native->create_topic(dds::kImu, imu_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     ASSERT_NE(imu_topic, nullptr);
     fdds::Publisher* publisher = native->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     ASSERT_NE(publisher, nullptr);
@@ -672,8 +676,9 @@ TEST(Recorder, RealtimeGapsReachSummaryMcapMetadataAndPfBag) {
     reader.open(mcap_path);
     const auto& metadata = reader.metadata();
     ASSERT_EQ(metadata.count(kGapsMetadataName), 1u);
-    EXPECT_EQ(metadata.at(kGapsMetadataName),
-              (std::map<std::string, std::string>{{dds::kImu, std::to_string(kHidden)}, {dds::kSimTruth, "0"}}));
+    const std::map<std::string, std::string> expected_gaps{{dds::kImu, std::to_string(kHidden)},
+                                                           {dds::kSimTruth, "0"}};
+    EXPECT_EQ(metadata.at(kGapsMetadataName), expected_gaps);
     ASSERT_EQ(metadata.count(kRecorderMetadataName), 1u);
     EXPECT_EQ(metadata.at(kRecorderMetadataName), (std::map<std::string, std::string>{{"qos", "realtime"}}));
 
@@ -688,7 +693,8 @@ TEST(Recorder, RealtimeGapsReachSummaryMcapMetadataAndPfBag) {
     const std::string text = run_pf_bag({"info", mcap_path.string()}, exit_code);
     EXPECT_EQ(exit_code, 0);
     EXPECT_NE(text.find("recorder:    realtime QoS\n"), std::string::npos) << text;
-    EXPECT_NE(text.find("gaps:        " + std::to_string(kHidden) + " samples missing"), std::string::npos) << text;
+    EXPECT_NE(text.find("gaps:        " + std::to_string(kHidden) + " samples missing"), std::string::npos)
+        << text;
     const auto imu_line = text.find("  " + std::string(dds::kImu) + " ");
     ASSERT_NE(imu_line, std::string::npos) << text;
     const std::string line = text.substr(imu_line, text.find('\n', imu_line) - imu_line);
@@ -707,7 +713,8 @@ TEST(Recorder, RealtimeGapsReachSummaryMcapMetadataAndPfBag) {
     EXPECT_FALSE(killed["topics"][dds::kSimTruth].contains("gaps"));
     const std::string killed_text = run_pf_bag({"info", (dir.path() / "killed.mcap").string()}, exit_code);
     EXPECT_EQ(exit_code, 0);
-    EXPECT_NE(killed_text.find("gaps:        not recorded (file not closed by pf-logger)\n"), std::string::npos)
+    EXPECT_NE(killed_text.find("gaps:        not recorded (file not closed by pf-logger)\n"),
+              std::string::npos)
         << killed_text;
     EXPECT_EQ(killed_text.find(" gaps\n"), std::string::npos) << killed_text;
 }

@@ -8,8 +8,8 @@ add_executable(pf_logger_tests
   ${CMAKE_CURRENT_LIST_DIR}/logger_process_test.cpp)
 target_link_libraries(pf_logger_tests PRIVATE pf_logger_core GTest::gtest nlohmann_json::nlohmann_json pf_warnings)
 target_compile_definitions(pf_logger_tests PRIVATE PF_LOGGER_EXE="$<TARGET_FILE:pf-logger>")
-add_dependencies(pf_logger_tests pf-logger)
-# DDS domains 150..154 and 157 belong to these tests, one per test, so ctest may run them in parallel.
+add_dependencies(pf_logger_tests pf-logger pf-bag)
+# DDS domains 150..154, 157 and 158 belong to these tests, one per test, so ctest may run them in parallel.
 gtest_discover_tests(pf_logger_tests
   DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS integration TIMEOUT 120)

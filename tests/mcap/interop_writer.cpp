@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
       }
       json << "}}";
     }
-    json << "],\"channels\":{\"" << channels[0] << "\":\"/pose\",\"" << channels[1] << "\":\"/imu\",\"" << channels[2]
-         << "\":\"/raw\"},\"schema_count\":2}\n";
+    json << "],\"channels\":{\"" << channels[0] << "\":\"/pose\",\"" << channels[1] << "\":\"/imu\",\""
+         << channels[2] << "\":\"/raw\"},\"schema_count\":2}\n";
     w.close();
     if (!json) throw std::runtime_error("cannot write " + out + ".expected.json");
   } catch (const std::exception& e) {

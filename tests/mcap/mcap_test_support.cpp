@@ -83,7 +83,8 @@ MetadataFile write_metadata_file(const std::filesystem::path& path, Compression 
   Writer w;
   w.open(path, options);
   const uint16_t schema = w.add_schema("pf::Telemetry", "omgidl", "struct Telemetry { double x; };");
-  for (size_t c = 0; c < 2; ++c) f.channels.push_back(w.add_channel(schema, "/topic_" + std::to_string(c), "cdr"));
+  for (size_t c = 0; c < 2; ++c)
+    f.channels.push_back(w.add_channel(schema, "/topic_" + std::to_string(c), "cdr"));
   for (size_t i = 0; i < f.messages.size(); ++i) {
     const Msg& m = f.messages[i];
     w.write(m.channel, m.sequence, m.log_time, m.publish_time, m.data.data(), m.data.size());

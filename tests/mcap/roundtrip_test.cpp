@@ -152,7 +152,7 @@ std::vector<std::byte> without_summary(std::vector<std::byte> bytes) {
   bytes.resize(summary_start);
   const std::byte footer[29] = {std::byte{0x02}, std::byte{20}};  // opcode, length 20, all offsets/CRC zero
   bytes.insert(bytes.end(), std::begin(footer), std::end(footer));
-  const std::byte magic[8] = {std::byte{0x89}, std::byte{'M'}, std::byte{'C'}, std::byte{'A'},
+  const std::byte magic[8] = {std::byte{0x89}, std::byte{'M'}, std::byte{'C'},  std::byte{'A'},
                               std::byte{'P'},  std::byte{'0'}, std::byte{'\r'}, std::byte{'\n'}};
   bytes.insert(bytes.end(), std::begin(magic), std::end(magic));
   return bytes;
@@ -184,7 +184,6 @@ TEST(Reader, FileWithoutSummaryIsIndexedByScanning) {
     EXPECT_EQ(rebuilt.chunk_indexes[i].message_index_length, expected.chunk_indexes[i].message_index_length);
   }
 }
-
 
 class MetadataRoundTrip : public ::testing::TestWithParam<Compression> {};
 
@@ -225,10 +224,12 @@ TEST_P(MetadataRoundTrip, SummaryIndexPointsAtEachRecordOutsideTheChunks) {
     EXPECT_GT(index.offset, previous) << "indexes are in file order";
     previous = index.offset;
     ASSERT_LE(index.offset + index.length, footer_offset(bytes));
-    EXPECT_EQ(bytes[index.offset], std::byte{0x0C}) << "index " << i << " does not point at a metadata record";
+    EXPECT_EQ(bytes[index.offset], std::byte{0x0C})
+        << "index " << i << " does not point at a metadata record";
     EXPECT_EQ(get_u64(bytes, index.offset + 1), index.length - 9);
     for (const auto& c : summary.chunk_indexes) {
-      const bool inside = index.offset >= c.chunk_start_offset && index.offset < c.chunk_start_offset + c.chunk_length;
+      const bool inside =
+          index.offset >= c.chunk_start_offset && index.offset < c.chunk_start_offset + c.chunk_length;
       EXPECT_FALSE(inside) << "metadata " << i << " inside the chunk at " << c.chunk_start_offset;
     }
   }
@@ -321,8 +322,10 @@ TEST(Metadata, MisplacedIndexIsAFormatErrorNamingTheOffset) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(error_of(chunk, first.length).find("offset " + std::to_string(chunk) + ": metadata index \"run\" points at a chunk record"),
-            std::string::npos)
+  EXPECT_NE(
+      error_of(chunk, first.length)
+          .find("offset " + std::to_string(chunk) + ": metadata index \"run\" points at a chunk record"),
+      std::string::npos)
       << error_of(chunk, first.length);
   EXPECT_NE(error_of(first.offset, first.length + 1).find("disagrees with its index"), std::string::npos);
   EXPECT_NE(error_of(first.offset, 1ull << 40).find("outside the data section"), std::string::npos);

@@ -118,11 +118,12 @@ TEST(SalvageMetadata, CutFileKeepsTheRecordsBeforeTheCutAndRecoverCopiesThem) {
   // Just past the second record: chunks follow it, so the cut lands inside the data section.
   const uint64_t cut = second.offset + second.length + 5;
   ASSERT_LT(cut, summary.metadata_indexes.at(2).offset);
-  save(dir / "cut.mcap", std::vector<std::byte>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(cut)));
+  save(dir / "cut.mcap",
+       std::vector<std::byte>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(cut)));
 
   std::vector<Metadata> got;
-  const RecoveryReport report =
-      scan_salvage(dir / "cut.mcap", [](const MessageView&) {}, [&](const Metadata& m) { got.push_back(m); });
+  const RecoveryReport report = scan_salvage(
+      dir / "cut.mcap", [](const MessageView&) {}, [&](const Metadata& m) { got.push_back(m); });
   EXPECT_EQ(got, std::vector<Metadata>(mf.records.begin(), mf.records.begin() + 2));
   EXPECT_EQ(report.metadata_salvaged, 2u);
   EXPECT_FALSE(report.reached_data_end);

@@ -34,7 +34,8 @@ struct RecorderMetadata {
     std::string qos;                            // empty: not recorded
 };
 
-RecorderMetadata recorder_metadata(const std::map<std::string, std::map<std::string, std::string>>& metadata) {
+RecorderMetadata recorder_metadata(
+    const std::map<std::string, std::map<std::string, std::string>>& metadata) {
     RecorderMetadata out;
     if (const auto it = metadata.find(logger::kGapsMetadataName); it != metadata.end()) {
         out.has_gaps = true;
@@ -42,7 +43,8 @@ RecorderMetadata recorder_metadata(const std::map<std::string, std::map<std::str
             std::uint64_t n = 0;
             const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), n);
             // A value that is not a count is left out rather than guessed.
-            if (error == std::errc() && end == text.data() + text.size() && !text.empty()) out.gaps[topic] = n;
+            const bool whole = error == std::errc() && end == text.data() + text.size() && !text.empty();
+            if (whole) out.gaps[topic] = n;
         }
     }
     if (const auto it = metadata.find(logger::kRecorderMetadataName); it != metadata.end()) {
@@ -140,7 +142,8 @@ void print_summary(const std::filesystem::path& file, const mcap::Reader& reader
     } else if (salvage != nullptr) {
         out << "gaps:        not recorded (file not closed by pf-logger)\n";
     } else {
-        out << "gaps:        not recorded (no passiflight.gaps metadata: an older pf-logger or another writer)\n";
+        out << "gaps:        not recorded (no passiflight.gaps metadata: an older pf-logger or another "
+               "writer)\n";
     }
     out << "topics:\n";
     for (const auto& [topic, t] : topics) {

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     std::string info_file;
     bool info_json = false;
     auto* info = app.add_subcommand(
-        "info", "duration, start/end, topics (type, count, rate), size, compression; salvages a file "
+        "info", "duration, start/end, topics (type, count, rate, gaps), size, compression, the recorder's QoS; salvages a file "
                 "without summary (exit 0 with a warning); a corrupted file is one error line naming the "
                 "offset (exit 1)");
     info->add_option("FILE", info_file, "MCAP file")->required();

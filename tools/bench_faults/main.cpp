@@ -120,7 +120,7 @@ class Bench {
     p.signal(kind_.kill ? SIGKILL : SIGSTOP);
     if (kind_.kill) p.wait(Seconds(10.0));
     if (detect) {
-      if (!wait([&](const Snapshot&) { return observer_.read(detect).fired_at.has_value(); }, kind_.target))
+      if (!wait_fired(detect, kind_.target))
         return fail(r, std::string("not detected: no ") + kind_.detected);
       r.detection_ms = ms(*observer_.read(detect).fired_at - fault_at);
     }
@@ -167,7 +167,7 @@ class Bench {
       p.signal(SIGCONT);
     }
     if (rejoin) {
-      if (!wait([&](const Snapshot&) { return observer_.read(rejoin).fired_at.has_value(); }, std::nullopt))
+      if (!wait_fired(rejoin, std::nullopt))
         return fail(r, std::string("no ") + kind_.rejoined + " from the rejoined process");
       r.rejoin_ms = ms(*observer_.read(rejoin).fired_at - rejoin_at);
     }
@@ -210,6 +210,9 @@ class Bench {
   }
   bool wait(const std::function<bool(const Snapshot&)>& done, std::optional<Service> except) {
     return observer_.wait_for(done, kStateTimeout, alive(except));
+  }
+  bool wait_fired(const std::shared_ptr<const Trigger>& t, std::optional<Service> except) {
+    return observer_.wait_fired(t, kStateTimeout, alive(except));
   }
   bool take_off(std::string* why) {
     std::string out;

@@ -191,7 +191,8 @@ ArmSpec parse_arm(const Reader& reader, const YAML::Node& node) {
       arm.when = reader.string_value(value, key_path);
       if (arm.when != "ready")
         reader.fail(value, key_path,
-                    "'" + arm.when + "' is not supported (the only value is 'ready': arm once the vehicle is armable)");
+                    "'" + arm.when +
+                        "' is not supported (the only value is 'ready': arm once the vehicle is armable)");
       has_when = true;
     } else if (key == "timeout_s") {
       arm.timeout_s = reader.positive_seconds(value, key_path);

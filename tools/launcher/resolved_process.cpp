@@ -97,7 +97,8 @@ std::string seconds_arg(double s) {
   return out.str();
 }
 
-ResolvedProcess arm_process(const ArmSpec& arm, const LaunchSpec& spec, const ResolveOptions& options, int domain) {
+ResolvedProcess arm_process(const ArmSpec& arm, const LaunchSpec& spec, const ResolveOptions& options,
+                            int domain) {
   ResolvedProcess out;
   out.name = kArmProcessName;
   out.role = ProcessRole::Arm;

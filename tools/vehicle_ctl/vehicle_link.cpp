@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <fastdds/dds/log/Log.hpp>
 
 namespace pf::vehicle_ctl {
 namespace {
@@ -52,6 +53,14 @@ VehicleLink::VehicleLink(uint32_t domain, uint32_t vehicle, bool with_control_wr
     control_writer_ = participant_.make_writer<pf::msg::VehicleControlPubSubType>(pf::dds::kVehicleControl);
   }
   request_.vehicle_id(vehicle_);
+}
+
+VehicleLink::~VehicleLink() {
+  // The answer is printed by now. The vehicle and the controller keep sending statuses until they
+  // notice this participant is gone, and Fast DDS warns about each one that reaches a deleted
+  // reader: noise at the end of every arm.log, so only errors are shown from here on.
+  eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Kind::Error);
+  participant_.close();
 }
 
 VehicleLink::Snapshot VehicleLink::snapshot() const {

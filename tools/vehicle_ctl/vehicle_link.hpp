@@ -20,7 +20,7 @@ class VehicleLink {
  public:
   VehicleLink(uint32_t domain, uint32_t vehicle, bool with_control_writer);
   // Reader callbacks capture this object: no callback may run once its members are gone.
-  ~VehicleLink() { participant_.close(); }
+  ~VehicleLink();
   VehicleLink(const VehicleLink&) = delete;
   VehicleLink& operator=(const VehicleLink&) = delete;
 
