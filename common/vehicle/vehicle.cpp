@@ -228,7 +228,8 @@ VehicleStatus Vehicle::status(uint64_t now_ns) const {
   VehicleStatus s = status_;
   s.command_fresh =
       have_seen_ && !(now_ns > last_seen_stamp_ns_ && now_ns - last_seen_stamp_ns_ > timeout_ns_);
-  s.armable = status_.arming != Arming::Armed && armable_locked(now_ns, nullptr);
+  s.armable = status_.arming != Arming::Armed && armable_locked(now_ns, &s.not_armable);
+  if (s.arming == Arming::Armed) s.not_armable.clear();
   return s;
 }
 

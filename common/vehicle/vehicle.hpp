@@ -65,6 +65,7 @@ struct VehicleStatus {
   uint64_t stale_cuts = 0;
   std::string last_control_sender;
   std::string reason;    // the latest refusal, cut or state change
+  std::string not_armable;  // while not armed: why an ARM now would be refused ("" if it would not)
   uint64_t version = 0;  // grows on every change of arming, motors_on or reason
 };
 

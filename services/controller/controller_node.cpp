@@ -168,6 +168,10 @@ bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
   if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0)
     publish_status(imu.stamp_ns(), now_ns);
   if (!out) return false;
+  // Not armed: nothing to fly, but the stream stays fresh and says whether the inputs are, for
+  // the vehicle's arming check. A vehicle armed while this controller missed the ARM gets no
+  // thrust from it.
+  control::AttitudeLoopOutput command = core_.mode() == Mode::Idle ? control::AttitudeLoopOutput{} : *out;
   if (fault_.active(imu.stamp_ns())) {
     if (!fault_logged_)
       spdlog::warn("fault injected: commands stopped at t = {:.3f} s", imu.stamp_ns() * 1e-9);
@@ -179,8 +183,8 @@ bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
   c.stamp_ns(imu.stamp_ns());
   c.state_stamp_ns(imu.stamp_ns());
   c.seq(commands_sent_++);
-  c.thrust(out->thrust);
-  c.torque_body(service::to_array(out->torque_body));
+  c.thrust(command.thrust);
+  c.torque_body(service::to_array(command.torque_body));
   c.controller_mode(static_cast<uint8_t>(core_.mode()));
   c.inputs_fresh(core_.inputs_fresh(now_ns));
   command_writer_.write(c);

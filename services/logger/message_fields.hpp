@@ -90,6 +90,7 @@ void visit_fields(const pf::msg::VehicleStatus& m, V& v) {
     v("stale_cuts", m.stale_cuts());
     v("last_control_sender", m.last_control_sender());
     v("reason", m.reason());
+    v("not_armable", m.not_armable());
 }
 
 template <class V>

@@ -154,6 +154,7 @@ void PlantNode::publish_status(uint64_t now_ns, bool force) {
   m.stale_cuts(s.stale_cuts);
   m.last_control_sender(s.last_control_sender.substr(0, 64));
   m.reason(s.reason.substr(0, 160));
+  m.not_armable(s.not_armable.substr(0, 160));
   if (status_writer_.write(m)) ++statuses_published_;
   if (s.arming != last_arming_) {
     last_arming_ = s.arming;

@@ -159,15 +159,14 @@ std::vector<std::string> RealtimeStack::argv(Service s, int start) {
   switch (s) {
     case Service::Plant: {
       // --duration 0: realtime until stopped, whatever the test does in between.
-      std::vector<std::string> a = {exe("pf-plant"), "--clock",    "realtime", "--profile",
-                                    "lab",           "--duration", "0",        "--domain",
-                                    domain};
+      std::vector<std::string> a = {exe("pf-plant"), "--clock", "realtime", "--profile", "lab",
+                                    "--duration",    "0",       "--domain", domain};
       if (!options_.plant_config.empty()) a.insert(a.end(), {"--config", options_.plant_config});
       return a;
     }
     case Service::Controller: {
-      std::vector<std::string> a = {exe("pf-controller"), "--clock", "realtime", "--profile", "lab", "--domain",
-                                    domain};
+      std::vector<std::string> a = {exe("pf-controller"), "--clock", "realtime", "--profile", "lab",
+                                    "--domain",           domain};
       if (!options_.controller_config.empty()) a.insert(a.end(), {"--config", options_.controller_config});
       return a;
     }
@@ -224,8 +223,8 @@ std::vector<std::string> RealtimeStack::dead(std::optional<Service> except) {
     Process& p = *processes_.at(s);
     if (!p.running()) {
       out.push_back(std::string(name(s)) + " (pid " + std::to_string(p.pid()) + ", " +
-                    (p.status() ? describe_status(*p.status()) : "never started") + ", log " + p.log().string() +
-                    ")");
+                    (p.status() ? describe_status(*p.status()) : "never started") + ", log " +
+                    p.log().string() + ")");
     }
   }
   return out;
@@ -237,9 +236,10 @@ int RealtimeStack::arm(double wait_ready_s, std::string* output) {
   const auto err = options_.dir / ("arm-" + std::to_string(n) + ".err");
   std::ostringstream wait;
   wait << wait_ready_s;
-  const int rc = run_program({(options_.bin_dir / "pf-vehicle-ctl").string(), "arm", "--wait-ready", wait.str(),
-                              "--domain", std::to_string(options_.domain), "--sender", "pf-fault-test"},
-                             out, err, Seconds(wait_ready_s + 30.0));
+  const int rc =
+      run_program({(options_.bin_dir / "pf-vehicle-ctl").string(), "arm", "--wait-ready", wait.str(),
+                   "--domain", std::to_string(options_.domain), "--sender", "pf-fault-test"},
+                  out, err, Seconds(wait_ready_s + 30.0));
   if (output) *output = read_text(out) + read_text(err);
   return rc;
 }
@@ -267,8 +267,8 @@ int RealtimeStack::bag_info(const std::filesystem::path& file, std::string* json
   const int n = ++infos_;
   const auto out = options_.dir / ("bag-info-" + std::to_string(n) + ".json");
   const auto err = options_.dir / ("bag-info-" + std::to_string(n) + ".err");
-  const int rc = run_program({(options_.bin_dir / "pf-bag").string(), "info", file.string(), "--json"}, out, err,
-                             Seconds(60.0));
+  const int rc = run_program({(options_.bin_dir / "pf-bag").string(), "info", file.string(), "--json"}, out,
+                             err, Seconds(60.0));
   if (json_out) *json_out = read_text(out);
   if (err_out) *err_out = read_text(err);
   return rc;
@@ -285,7 +285,8 @@ double tilt_deg(const std::array<double, 4>& q) {
 }
 
 Observer::Observer(int domain)
-    : participant_(std::make_unique<pf::dds::Participant>(static_cast<uint32_t>(domain), "pf-fault-observer")) {
+    : participant_(
+          std::make_unique<pf::dds::Participant>(static_cast<uint32_t>(domain), "pf-fault-observer")) {
   using pf::dds::QosSet;
   auto& p = *participant_;
   p.make_reader<pf::msg::SimTruthPubSubType>(
@@ -314,7 +315,8 @@ Observer::Observer(int domain)
           if (!snap_.watch.failsafe_seen) snap_.watch.first_failsafe_reason = c.mode_reason().to_string();
           snap_.watch.failsafe_seen = true;
         }
-        fire(controller_probes_, c, "mode " + std::to_string(c.mode()) + ": " + c.mode_reason().to_string(), now);
+        fire(controller_probes_, c, "mode " + std::to_string(c.mode()) + ": " + c.mode_reason().to_string(),
+             now);
         changed();
       },
       QosSet::Realtime);
@@ -359,8 +361,8 @@ Observer::Observer(int domain)
         const auto now = Clock::now();
         std::lock_guard lock(mutex_);
         snap_.health[h.node().to_string()] = h;
-        fire(health_probes_, h, h.node().to_string() + " pid " + std::to_string(h.pid()) + ": " + h.detail().to_string(),
-             now);
+        fire(health_probes_, h,
+             h.node().to_string() + " pid " + std::to_string(h.pid()) + ": " + h.detail().to_string(), now);
         changed();
       },
       QosSet::Realtime);
@@ -387,8 +389,10 @@ void Observer::on_truth(const pf::msg::SimTruth& t) {
                                (p[2] - r[2]) * (p[2] - r[2]));
     snap_.watch.max_distance_m = std::max(snap_.watch.max_distance_m, d);
     ++snap_.watch.distance_samples;
+    snap_.watch.distances_m.push_back(d);
   }
-  fire(truth_probes_, t, "z " + std::to_string(t.position()[2]) + ", thrust " + std::to_string(t.thrust()), now);
+  fire(truth_probes_, t, "z " + std::to_string(t.position()[2]) + ", thrust " + std::to_string(t.thrust()),
+       now);
   changed();
 }
 
@@ -416,8 +420,12 @@ void Observer::fire(Probes<T>& probes, const T& sample, const std::string& what,
              list.end());
 }
 
-std::shared_ptr<const Trigger> Observer::probe_truth(TruthProbe p) { return add(truth_probes_, std::move(p)); }
-std::shared_ptr<const Trigger> Observer::probe_vehicle(VehicleProbe p) { return add(vehicle_probes_, std::move(p)); }
+std::shared_ptr<const Trigger> Observer::probe_truth(TruthProbe p) {
+  return add(truth_probes_, std::move(p));
+}
+std::shared_ptr<const Trigger> Observer::probe_vehicle(VehicleProbe p) {
+  return add(vehicle_probes_, std::move(p));
+}
 std::shared_ptr<const Trigger> Observer::probe_controller(ControllerProbe p) {
   return add(controller_probes_, std::move(p));
 }
@@ -425,8 +433,12 @@ std::shared_ptr<const Trigger> Observer::probe_setpoint(SetpointProbe p) {
   return add(setpoint_probes_, std::move(p));
 }
 std::shared_ptr<const Trigger> Observer::probe_pose(PoseProbe p) { return add(pose_probes_, std::move(p)); }
-std::shared_ptr<const Trigger> Observer::probe_command(CommandProbe p) { return add(command_probes_, std::move(p)); }
-std::shared_ptr<const Trigger> Observer::probe_health(HealthProbe p) { return add(health_probes_, std::move(p)); }
+std::shared_ptr<const Trigger> Observer::probe_command(CommandProbe p) {
+  return add(command_probes_, std::move(p));
+}
+std::shared_ptr<const Trigger> Observer::probe_health(HealthProbe p) {
+  return add(health_probes_, std::move(p));
+}
 
 Trigger Observer::read(const std::shared_ptr<const Trigger>& t) const {
   std::lock_guard lock(mutex_);
@@ -466,6 +478,5 @@ void Observer::reset_watch(Seconds settle) {
   snap_.watch = Watch{};
   settle_ = std::chrono::duration_cast<Clock::duration>(settle);
 }
-
 
 }  // namespace pf::test::rt

@@ -133,8 +133,9 @@ struct Watch {
   // square is a step the vehicle needs time for, not a tracking error).
   double max_distance_m = 0.0;
   uint64_t distance_samples = 0;
-  bool failsafe_seen = false;  // a controller status with MODE_FAILSAFE
-  bool disarmed_seen = false;  // a vehicle status not armed
+  std::vector<double> distances_m;  // each of those samples' distance, in arrival order
+  bool failsafe_seen = false;       // a controller status with MODE_FAILSAFE
+  bool disarmed_seen = false;       // a vehicle status not armed
   std::string first_failsafe_reason;
 };
 
@@ -147,12 +148,11 @@ struct Snapshot {
   uint64_t truths = 0, vehicle_statuses = 0, controller_statuses = 0, setpoints = 0, poses = 0, commands = 0;
   std::optional<Clock::time_point> last_pose_at, last_command_at;
   std::optional<pf::msg::ActuatorCommand> command;
-  std::map<std::string, pf::msg::NodeHealth> health;  // latest per node
-  uint64_t failsafe_statuses = 0;                     // controller statuses in MODE_FAILSAFE
+  std::map<std::string, pf::msg::NodeHealth> health;     // latest per node
+  uint64_t failsafe_statuses = 0;                        // controller statuses in MODE_FAILSAFE
   std::optional<Clock::time_point> setpoint_changed_at;  // a set-point with a new position arrived
   Watch watch;                                           // since the last reset_watch()
 };
-
 
 // A one-shot probe: the arrival time of the first sample satisfying a predicate.
 struct Trigger {

@@ -74,6 +74,7 @@ TEST(VehicleBase, ArmRefusedWithStaleCommandsSaysHowOld) {
   EXPECT_NE(r.reason.find("stale"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("0.530 s"), std::string::npos) << r.reason;
   EXPECT_FALSE(v.status(530 * kMs).armable);
+  EXPECT_NE(v.status(530 * kMs).not_armable.find("stale"), std::string::npos) << "the status says why, before any ARM";
 }
 
 TEST(VehicleBase, ArmRefusedWhileTheControllerIsNotReady) {
@@ -93,6 +94,7 @@ TEST(VehicleBase, ArmAcceptedWithFreshReadyCommandsThenApplies) {
   EXPECT_TRUE(v.status(0).armable);
   EXPECT_TRUE(v.control(ControlAction::Arm, "ops", 0).accepted);
   EXPECT_EQ(v.arming(), Arming::Armed);
+  EXPECT_EQ(v.status(0).not_armable, "");
   EXPECT_EQ(v.submit(ready_command(2 * kMs, 4.2), 2 * kMs), Verdict::Applied);
   ASSERT_EQ(v.applied.size(), 1u);
   EXPECT_EQ(v.applied[0].thrust, 4.2);

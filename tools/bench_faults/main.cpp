@@ -42,7 +42,8 @@ const std::vector<FaultKind> kKinds = {
     {"setpoint-kill", Service::Setpoint, true, 1000.0, "controller reason 'set-point stale'", "pf/setpoint"},
     {"setpoint-stop", Service::Setpoint, false, 1000.0, "controller reason 'set-point stale'", "pf/setpoint"},
     {"logger-kill", Service::Logger, true, 0.0, "none (nobody reads the logger)", "pf/health READY"},
-    {"logger-stop", Service::Logger, false, 0.0, "none (nobody reads the logger)", "none (it publishes nothing new)"},
+    {"logger-stop", Service::Logger, false, 0.0, "none (nobody reads the logger)",
+     "none (it publishes nothing new)"},
 };
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
@@ -76,13 +77,25 @@ bool flying(const Snapshot& s) {
 
 struct Repetition {
   std::optional<double> detection_ms, rejoin_ms;
+  double plant_stall_ms = 0.0;  // the longest step delay pf-plant logged from the fault on
   std::string end_state;
   bool ok = false;
 };
 
+// The longest "realtime: step N late by X us" in `log` (pf-plant logs delays over 10 steps) [ms].
+double longest_stall_ms(const std::string& log) {
+  double worst = 0.0;
+  const std::string key = " late by ";
+  for (auto at = log.find(key); at != std::string::npos; at = log.find(key, at + 1)) {
+    worst = std::max(worst, std::strtod(log.c_str() + at + key.size(), nullptr) / 1000.0);
+  }
+  return worst;
+}
+
 class Bench {
  public:
-  Bench(const FaultKind& kind, StackOptions options) : kind_(kind), observer_(options.domain), stack_(options) {}
+  Bench(const FaultKind& kind, StackOptions options)
+      : kind_(kind), observer_(options.domain), stack_(options) {}
 
   // Starts the stack and flies it to the hover; false with `why` if that failed.
   bool start(std::string* why) {
@@ -116,6 +129,7 @@ class Bench {
         break;
     }
     observer_.reset_watch();
+    plant_log_at_ = stack_.log_text(Service::Plant).size();
     const auto fault_at = Clock::now();
     p.signal(kind_.kill ? SIGKILL : SIGSTOP);
     if (kind_.kill) p.wait(Seconds(10.0));
@@ -128,7 +142,9 @@ class Bench {
     const Seconds hold = kind_.target == Service::Logger ? 2s : 3s;
     std::function<bool(const Snapshot&)> safe = [](const Snapshot&) { return true; };
     if (kind_.target == Service::Mocap) {
-      safe = [](const Snapshot& s) { return s.truth && s.truth->position()[2] == 0.0 && s.truth->thrust() == 0.0; };
+      safe = [](const Snapshot& s) {
+        return s.truth && s.truth->position()[2] == 0.0 && s.truth->thrust() == 0.0;
+      };
     } else if (kind_.target == Service::Controller) {
       safe = [](const Snapshot& s) { return s.vehicle && s.vehicle->arming() == pf::msg::ARMING_DISARMED; };
     }
@@ -176,9 +192,11 @@ class Bench {
     state << std::fixed;
     switch (kind_.target) {
       case Service::Mocap:
-        state << "FAILSAFE (" << during.first_failsafe_reason.substr(0, during.first_failsafe_reason.find(':'))
+        state << "FAILSAFE ("
+              << during.first_failsafe_reason.substr(0, during.first_failsafe_reason.find(':'))
               << "), landed at " << during.max_descent_mps << " m/s max, motors off; re-armed, flying";
-        if (!wait([](const Snapshot& s) { return s.controller && s.controller->inputs_fresh(); }, std::nullopt))
+        if (!wait([](const Snapshot& s) { return s.controller && s.controller->inputs_fresh(); },
+                  std::nullopt))
           return fail(r, "controller inputs never fresh again");
         if (!take_off(&why)) return fail(r, why);
         break;
@@ -197,6 +215,8 @@ class Bench {
       default:
         break;
     }
+    r.plant_stall_ms = plant_stall();
+    if (r.plant_stall_ms > 0) state << "; plant stalled " << static_cast<int>(r.plant_stall_ms) << " ms";
     r.end_state = state.str();
     r.ok = true;
     return r;
@@ -227,15 +247,28 @@ class Bench {
     }
     return true;
   }
+  double plant_stall() {
+    const std::string log = stack_.log_text(Service::Plant);
+    return longest_stall_ms(log.size() > plant_log_at_ ? log.substr(plant_log_at_) : "");
+  }
   Repetition& fail(Repetition& r, const std::string& why) {
     const auto dead = stack_.dead();
-    r.end_state = "FAILED: " + why + (dead.empty() ? "" : " (not running: " + dead.front() + ")");
+    const Snapshot s = observer_.snapshot();
+    r.plant_stall_ms = plant_stall();
+    std::ostringstream text;
+    text << "FAILED: " << why;
+    if (!dead.empty()) text << " (not running: " << dead.front() << ")";
+    if (s.controller) text << "; controller: " << s.controller->mode_reason().to_string();
+    if (s.vehicle) text << "; vehicle: " << s.vehicle->reason().to_string();
+    if (r.plant_stall_ms > 0) text << "; plant stalled " << static_cast<int>(r.plant_stall_ms) << " ms";
+    r.end_state = text.str();
     return r;
   }
 
   const FaultKind& kind_;
   Observer observer_;
   RealtimeStack stack_;
+  std::size_t plant_log_at_ = 0;
 };
 
 std::string cell(const std::optional<double>& v, const char* format) {
@@ -250,7 +283,9 @@ std::string cell(const std::optional<double>& v, const char* format) {
 int main(int argc, char** argv) {
   int repeat = 5;
   int domain = 91;
-  std::string faults = "mocap-kill,mocap-stop,controller-kill,controller-stop,setpoint-kill,setpoint-stop,logger-kill,logger-stop";
+  std::string faults =
+      "mocap-kill,mocap-stop,controller-kill,controller-stop,setpoint-kill,setpoint-stop,logger-kill,logger-"
+      "stop";
   std::string plant_config, controller_config, label;
   std::filesystem::path out = own_dir().parent_path() / "bench" / "faults.json";
   std::filesystem::path runs;
@@ -259,7 +294,9 @@ int main(int argc, char** argv) {
       "(SIGKILL, then restarted) or stopped (SIGSTOP, then SIGCONT) during a hover at 1 m. Detection: from\n"
       "the signal to the first DDS sample showing the safe state; rejoin: from the restart or SIGCONT to\n"
       "the first sample the rejoined process publishes. Not a test: run it on an idle machine."};
-  app.add_option("--repeat", repeat, "Repetitions per fault")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--repeat", repeat, "Repetitions per fault")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--faults", faults, "Comma-separated faults")->capture_default_str();
   app.add_option("--plant-config", plant_config, "--config for pf-plant (e.g. a shorter command timeout)");
@@ -273,7 +310,8 @@ int main(int argc, char** argv) {
   std::vector<const FaultKind*> chosen;
   std::stringstream list(faults);
   for (std::string id; std::getline(list, id, ',');) {
-    const auto it = std::find_if(kKinds.begin(), kKinds.end(), [&](const FaultKind& k) { return k.id == id; });
+    const auto it =
+        std::find_if(kKinds.begin(), kKinds.end(), [&](const FaultKind& k) { return k.id == id; });
     if (it == kKinds.end()) {
       std::cerr << "pf-bench-faults: unknown fault '" << id << "'\n";
       return 2;
@@ -287,29 +325,33 @@ int main(int argc, char** argv) {
   for (const FaultKind* kind : chosen) {
     std::filesystem::remove_all(runs / kind->id);
     StackOptions options{runs / kind->id, own_dir(), domain, "hover", plant_config, controller_config};
+    int failed = 0;
+    double worst_stall = 0.0;
     std::vector<Repetition> reps;
-    {
+    // A failed repetition leaves the stack in an unknown state: the next one gets a fresh stack.
+    for (int attempt = 1; static_cast<int>(reps.size()) < repeat; ++attempt) {
+      options.dir = runs / kind->id / ("stack-" + std::to_string(attempt));
       Bench bench(*kind, options);
       std::string why;
-      const bool started = bench.start(&why);
-      for (int i = 0; i < repeat && started; ++i) {
-        reps.push_back(bench.repeat());
-        std::cerr << kind->id << " #" << i + 1 << ": detection " << cell(reps.back().detection_ms, "%.1f")
-                  << " ms, rejoin " << cell(reps.back().rejoin_ms, "%.1f") << " ms; " << reps.back().end_state
-                  << std::endl;
-        if (!reps.back().ok) break;  // the stack is in an unknown state
-      }
-      if (!started) {
+      if (!bench.start(&why)) {
         Repetition r;
         r.end_state = "FAILED: " + why;
         reps.push_back(r);
-        std::cerr << kind->id << ": " << r.end_state << std::endl;
+        std::cerr << kind->id << " #" << reps.size() << ": " << r.end_state << std::endl;
+      }
+      while (static_cast<int>(reps.size()) < repeat && (reps.empty() || reps.back().ok)) {
+        reps.push_back(bench.repeat());
+        std::cerr << kind->id << " #" << reps.size() << ": detection "
+                  << cell(reps.back().detection_ms, "%.1f") << " ms, rejoin "
+                  << cell(reps.back().rejoin_ms, "%.1f") << " ms; " << reps.back().end_state << std::endl;
       }
       bench.stop();
     }
     std::vector<double> detection, rejoin;
     json states = json::array();
     for (const auto& r : reps) {
+      failed += r.ok ? 0 : 1;
+      worst_stall = std::max(worst_stall, r.plant_stall_ms);
       if (r.detection_ms) detection.push_back(*r.detection_ms);
       if (r.rejoin_ms) rejoin.push_back(*r.rejoin_ms);
       states.push_back(r.end_state);
@@ -323,11 +365,15 @@ int main(int argc, char** argv) {
     const auto d50 = stat(detection, 0.5), dmax = stat(detection, 1.0), r50 = stat(rejoin, 0.5),
                rmax = stat(rejoin, 1.0);
     auto j = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
-    const bool all_ok = std::all_of(reps.begin(), reps.end(), [](const Repetition& r) { return r.ok; });
-    const std::string end_state = reps.empty() ? "-" : (all_ok ? reps.front().end_state : reps.back().end_state);
+    // The table shows the first successful repetition's end state, and how many failed.
+    const auto first_ok = std::find_if(reps.begin(), reps.end(), [](const Repetition& r) { return r.ok; });
+    std::string end_state = first_ok == reps.end() ? reps.front().end_state : first_ok->end_state;
+    if (failed > 0)
+      end_state = std::to_string(failed) + " of " + std::to_string(reps.size()) + " FAILED; " + end_state;
     results.push_back({{"fault", kind->id},
                        {"repetitions", reps.size()},
-                       {"ok", all_ok},
+                       {"failed", failed},
+                       {"plant_stall_max_ms", worst_stall},
                        {"lost_input_period_ms", kind->period_ms},
                        {"detected_by", kind->detected},
                        {"rejoined_by", kind->rejoined},
@@ -341,17 +387,18 @@ int main(int argc, char** argv) {
                        {"rejoin_max_ms", j(rmax)},
                        {"end_states", states}});
     char row[512];
-    std::snprintf(row, sizeof row, "%-16s %2zu  %9s %9s  %8s %8s  %9s %9s  %s", kind->id.c_str(), reps.size(),
-                  cell(d50, "%.1f").c_str(), cell(dmax, "%.1f").c_str(), cell(periods(d50), "%.1f").c_str(),
-                  cell(periods(dmax), "%.1f").c_str(), cell(r50, "%.1f").c_str(), cell(rmax, "%.1f").c_str(),
+    std::snprintf(row, sizeof row, "%-16s %2zu  %9s %9s  %8s %8s  %9s %9s  %9s  %s", kind->id.c_str(),
+                  reps.size(), cell(d50, "%.1f").c_str(), cell(dmax, "%.1f").c_str(),
+                  cell(periods(d50), "%.1f").c_str(), cell(periods(dmax), "%.1f").c_str(),
+                  cell(r50, "%.1f").c_str(), cell(rmax, "%.1f").c_str(), cell(worst_stall, "%.0f").c_str(),
                   end_state.c_str());
     rows.push_back(row);
   }
 
-  std::printf("%-16s %2s  %9s %9s  %8s %8s  %9s %9s  %s\n", "fault", "n", "detect", "detect", "periods",
-              "periods", "rejoin", "rejoin", "end state");
-  std::printf("%-16s %2s  %9s %9s  %8s %8s  %9s %9s\n", "", "", "p50 [ms]", "max [ms]", "p50", "max", "p50 [ms]",
-              "max [ms]");
+  std::printf("%-16s %2s  %9s %9s  %8s %8s  %9s %9s  %9s  %s\n", "fault", "n", "detect", "detect", "periods",
+              "periods", "rejoin", "rejoin", "plant", "end state");
+  std::printf("%-16s %2s  %9s %9s  %8s %8s  %9s %9s  %9s\n", "", "", "p50 [ms]", "max [ms]", "p50", "max",
+              "p50 [ms]", "max [ms]", "stall[ms]");
   for (const auto& r : rows) std::printf("%s\n", r.c_str());
   const json doc = {{"benchmark", "faults-realtime"},
                     {"label", label},

@@ -5,7 +5,13 @@
 #include <optional>
 #include <string>
 
+#include "dds/participant.hpp"
+
 namespace pf::topic {
+
+// The recorder's realtime readers match the writers of both clock modes (best effort where a
+// realtime writer is, volatile, deep), so a monitor attached to either stack hears it.
+inline constexpr pf::dds::QosSet kMonitorQos = pf::dds::QosSet::RealtimeRecorder;
 
 struct ListOptions {
     std::uint32_t domain = 0;

@@ -66,14 +66,17 @@ int run_echo(const EchoOptions& options) {
             for (const auto& column : codec->csv_columns()) header += (header.empty() ? "" : ",") + column;
             std::printf("%s\n", header.c_str());
             std::fflush(stdout);
-            participant.make_reader<PubSubType>(options.topic, [codec, &lines](const Message& m) {
-                std::string row;
-                codec->append_csv_row(&m, row);
-                lines.push(row + "\n");
-            });
+            participant.make_reader<PubSubType>(
+                options.topic,
+                [codec, &lines](const Message& m) {
+                    std::string row;
+                    codec->append_csv_row(&m, row);
+                    lines.push(row + "\n");
+                },
+                kMonitorQos);
         } else {
-            participant.make_reader<PubSubType>(options.topic,
-                                                [&lines](const Message& m) { lines.push(message_text(m) + "---\n"); });
+            participant.make_reader<PubSubType>(
+                options.topic, [&lines](const Message& m) { lines.push(message_text(m) + "---\n"); }, kMonitorQos);
         }
     });
     std::uint64_t printed = 0;

@@ -72,7 +72,8 @@ int run_hz(const HzOptions& options) {
     pf::dds::Participant participant(options.domain, "pf-topic");
     pf::dds::visit_topic_type(options.topic, [&](auto tag) {
         using PubSubType = typename decltype(tag)::type;
-        participant.make_reader<PubSubType>(options.topic, [&window](const typename PubSubType::type&) { window.arrived(); });
+        participant.make_reader<PubSubType>(
+            options.topic, [&window](const typename PubSubType::type&) { window.arrived(); }, kMonitorQos);
     });
     std::uint64_t reports = 0;
     if (pf::dds::StopSignal::wait_for(std::chrono::seconds(1))) return 0;

@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
       "Send ARM, wait for the vehicle status to say armed. The vehicle refuses unless the controller's last\n"
       "command is fresh and says its inputs (pose, IMU, set-point) are fresh, and while killed; a refusal\n"
       "prints the vehicle's reason. --wait-ready S first waits up to S s for the status to say armable,\n"
-      "printing once a second what is missing, then sends ARM.");
+      "printing once a second what is missing, then sends ARM. The controller takes ARM too: when its\n"
+      "status is heard, arm also waits for it to say FLYING.");
   arm->add_option_function<double>(
          "--wait-ready", [&](const double& s) { options.wait_ready_s = s; },
          "Seconds to wait for the vehicle to become armable before sending ARM")
