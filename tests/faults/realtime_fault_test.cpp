@@ -31,10 +31,12 @@ enum class Fault { Kill, Stop };
 
 // Waits for states: long enough for a loaded 2-core machine, never a timing assertion.
 constexpr Seconds kStateTimeout{30.0};
+constexpr double kPlantDurationS = 240.0;  // far beyond a test's flight, inside ctest's 300 s timeout
 constexpr double kArmWaitS = 30.0;
 constexpr double kCommandTimeoutS = 0.05;  // services/plant/plant.yaml safety.command_timeout_s
 // How late a loaded machine may deliver the cut to this observer: the plant's step, the truth
-// sample and this process all wait for a core.
+// sample and this process all wait for a core. Below 1 s on purpose: a Fast DDS write that blocks
+// on the locked SHM port of the killed reader (1 s per attempt, seen here) must fail the test.
 constexpr double kLoadedMarginS = 0.95;
 constexpr double kDescentLimitMps = 0.5;
 constexpr double kTiltLimitDeg = 30.0;
@@ -45,12 +47,13 @@ constexpr Seconds kHold{3.0};          // a stopped or dead input: long enough f
 constexpr Seconds kLoggerHold{2.0};    // the logger is nobody's input
 constexpr Seconds kSetpointHold{3.5};  // past the controller's set-point timeout (2.5 s)
 // The controller's watchdogs (shipped realtime defaults: pose 0.1 s, IMU 0.05 s) latch FAILSAFE.
-// On a loaded machine a late sample alone trips them: seen here at load 6-8 on 2 cores, without any
+// On a loaded machine a late sample alone trips them: seen here at load 5-8 on 2 cores, without any
 // fault, "IMU lost: last sample 0.051 s old" (zero thrust: touchdown at 4.4 m/s from 1 m) and "pose
 // lost: last fresh pose 0.101 s old", with inputs up to 0.2 s late. The tests give both 0.3 s: above
 // what scheduling alone delays here, below the 1 s a publisher blocks on the SHM port of a killed
-// reader, so a stall the fault itself causes still fails the test. Detection times with the
-// shipped values are what tools/bench-faults measures.
+// reader, so that stall still fails the test. Shorter stalls a fault causes (~0.1 s while a
+// stopped reader's port is health-checked) cannot be told from load here; tools/bench-faults
+// measures them with the shipped values.
 constexpr const char* kControllerConfig = "failsafe: {pose_timeout_s: 0.3, imu_timeout_s: 0.3}\n";
 
 // FNV-1a: the same delay for the same test name on every machine and standard library build.
@@ -107,7 +110,8 @@ class FaultRun {
         dir_(fresh_dir("rt-" + std::string(name(c.target)) + (c.fault == Fault::Kill ? "-kill-" : "-stop-") +
                        c.mission)),
         observer_(c.domain),
-        stack_({dir_, std::filesystem::path(bin("")), c.domain, c.mission, "", controller_config(dir_)}) {}
+        stack_({dir_, std::filesystem::path(bin("")), c.domain, c.mission, "", controller_config(dir_),
+                kPlantDurationS}) {}
 
   void run() {
     ASSERT_NO_FATAL_FAILURE(take_off());
@@ -261,7 +265,6 @@ class FaultRun {
     EXPECT_LT(w.max_tilt_deg, kTiltLimitDeg) << "largest tilt after the fault [deg]";
     // The plant's own account of the touchdown (the speed at contact, which the observer may miss).
     const std::string log = stack_.log_text(Service::Plant);
-    std::smatch m;
     const std::regex touchdown(R"(touchdown at t = [0-9.]+ s, ([0-9.]+) m/s)");
     double last_speed = -1.0;
     for (auto it = std::sregex_iterator(log.begin(), log.end(), touchdown); it != std::sregex_iterator();
@@ -333,7 +336,6 @@ class FaultRun {
 
   void rejoin() {
     Process& p = stack_.process(case_.target);
-    const Snapshot before = observer_.snapshot();
     const auto rejoined_setpoint = observer_.probe_setpoint([](const pf::msg::Setpoint&) { return true; });
     std::string error;
     if (case_.fault == Fault::Kill) {
@@ -391,7 +393,6 @@ class FaultRun {
       // A moment of flight after the climb, so the recordings hold it.
       observer_.wait_for([](const Snapshot&) { return false; }, 1s, alive());
     }
-    (void)before;
     expect_alive(std::nullopt, "after the rejoin");
   }
 

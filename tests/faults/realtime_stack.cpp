@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -49,6 +50,7 @@ pid_t spawn_with_files(const std::vector<std::string>& args, const std::filesyst
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) errno = rc;  // posix_spawn reports its error instead of setting errno
   return rc == 0 ? pid : -1;
 }
 
@@ -158,9 +160,10 @@ std::vector<std::string> RealtimeStack::argv(Service s, int start) {
   auto exe = [&](const char* program) { return (options_.bin_dir / program).string(); };
   switch (s) {
     case Service::Plant: {
-      // --duration 0: realtime until stopped, whatever the test does in between.
-      std::vector<std::string> a = {exe("pf-plant"), "--clock", "realtime", "--profile", "lab",
-                                    "--duration",    "0",       "--domain", domain};
+      std::ostringstream duration;
+      duration << options_.plant_duration_s;
+      std::vector<std::string> a = {exe("pf-plant"), "--clock",      "realtime", "--profile", "lab",
+                                    "--duration",    duration.str(), "--domain", domain};
       if (!options_.plant_config.empty()) a.insert(a.end(), {"--config", options_.plant_config});
       return a;
     }
@@ -328,6 +331,7 @@ Observer::Observer(int domain)
         if (!snap_.setpoint || snap_.setpoint->position() != s.position()) snap_.setpoint_changed_at = now;
         snap_.setpoint = s;
         ++snap_.setpoints;
+        snap_.last_setpoint_at = now;
         fire(setpoint_probes_, s, "seq " + std::to_string(s.seq()), now);
         changed();
       },

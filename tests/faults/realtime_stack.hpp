@@ -76,6 +76,9 @@ struct StackOptions {
   std::string mission = "hover";
   std::string plant_config;       // --config for pf-plant; empty: its defaults
   std::string controller_config;  // --config for pf-controller; empty: its defaults
+  // pf-plant --duration: 0 runs until stopped. A bound keeps the 500 Hz plant from running on
+  // forever if this process is killed (a ctest timeout) before it could stop its children.
+  double plant_duration_s = 0.0;
 };
 
 // The realtime stack: pf-plant --clock realtime, pf-controller --profile lab, pf-mocap, pf-setpoint
@@ -146,7 +149,7 @@ struct Snapshot {
   std::optional<pf::msg::ControllerStatus> controller;
   std::optional<pf::msg::Setpoint> setpoint;
   uint64_t truths = 0, vehicle_statuses = 0, controller_statuses = 0, setpoints = 0, poses = 0, commands = 0;
-  std::optional<Clock::time_point> last_pose_at, last_command_at;
+  std::optional<Clock::time_point> last_pose_at, last_command_at, last_setpoint_at;
   std::optional<pf::msg::ActuatorCommand> command;
   std::map<std::string, pf::msg::NodeHealth> health;     // latest per node
   uint64_t failsafe_statuses = 0;                        // controller statuses in MODE_FAILSAFE

@@ -22,6 +22,8 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 
 constexpr Seconds kStateTimeout{30.0};
+// A vehicle cut later than its command timeout plus this did not come from the timeout alone.
+constexpr double kCutSlackMs = 50.0;
 
 struct FaultKind {
   std::string id;  // "mocap-kill"
@@ -77,9 +79,13 @@ bool flying(const Snapshot& s) {
 
 struct Repetition {
   std::optional<double> detection_ms, rejoin_ms;
+  // From the last sample of the lost input this observer received before the signal: what the
+  // watchdog's timeout counts from.
+  std::optional<double> since_last_ms;
   double plant_stall_ms = 0.0;  // the longest step delay pf-plant logged from the fault on
   std::string end_state;
-  bool ok = false;
+  bool ok = false;          // measured; the stack is usable for the next repetition
+  bool as_defined = false;  // and the safe state reached was the defined one
 };
 
 // The longest "realtime: step N late by X us" in `log` (pf-plant logs delays over 10 steps) [ms].
@@ -94,8 +100,8 @@ double longest_stall_ms(const std::string& log) {
 
 class Bench {
  public:
-  Bench(const FaultKind& kind, StackOptions options)
-      : kind_(kind), observer_(options.domain), stack_(options) {}
+  Bench(const FaultKind& kind, StackOptions options, double command_timeout_ms)
+      : kind_(kind), command_timeout_ms_(command_timeout_ms), observer_(options.domain), stack_(options) {}
 
   // Starts the stack and flies it to the hover; false with `why` if that failed.
   bool start(std::string* why) {
@@ -130,13 +136,19 @@ class Bench {
     }
     observer_.reset_watch();
     plant_log_at_ = stack_.log_text(Service::Plant).size();
+    const Snapshot before = observer_.snapshot();
     const auto fault_at = Clock::now();
     p.signal(kind_.kill ? SIGKILL : SIGSTOP);
     if (kind_.kill) p.wait(Seconds(10.0));
     if (detect) {
       if (!wait_fired(detect, kind_.target))
         return fail(r, std::string("not detected: no ") + kind_.detected);
-      r.detection_ms = ms(*observer_.read(detect).fired_at - fault_at);
+      const Clock::time_point detected = *observer_.read(detect).fired_at;
+      r.detection_ms = ms(detected - fault_at);
+      const auto& last = kind_.target == Service::Mocap        ? before.last_pose_at
+                         : kind_.target == Service::Controller ? before.last_command_at
+                                                               : before.last_setpoint_at;
+      if (last) r.since_last_ms = ms(detected - *last);
     }
     // Hold the input away until its safe state is complete.
     const Seconds hold = kind_.target == Service::Logger ? 2s : 3s;
@@ -192,6 +204,8 @@ class Bench {
     state << std::fixed;
     switch (kind_.target) {
       case Service::Mocap:
+        r.as_defined = during.first_failsafe_reason.find("pose lost") != std::string::npos &&
+                       during.max_descent_mps < 0.5;
         state << "FAILSAFE ("
               << during.first_failsafe_reason.substr(0, during.first_failsafe_reason.find(':'))
               << "), landed at " << during.max_descent_mps << " m/s max, motors off; re-armed, flying";
@@ -201,13 +215,17 @@ class Bench {
         if (!take_off(&why)) return fail(r, why);
         break;
       case Service::Controller:
+        // Cut by the vehicle's own timeout: what a vehicle loop stalled in a DDS write misses.
+        r.as_defined = *r.detection_ms <= command_timeout_ms_ + kCutSlackMs;
         state << "thrust cut, disarmed; re-armed, flying";
         if (!take_off(&why)) return fail(r, why);
         break;
       case Service::Setpoint:
       case Service::Logger:
         observer_.wait_for([](const Snapshot&) { return false; }, 1s, alive());
-        state << (during.failsafe_seen ? "FAILSAFE seen" : "flying, no failsafe");
+        r.as_defined = !during.failsafe_seen;
+        state << (during.failsafe_seen ? "FAILSAFE (" + during.first_failsafe_reason + ")"
+                                       : "flying, no failsafe");
         if (kind_.target == Service::Setpoint) state << ", held the last set-point";
         if (during.distance_samples > 0) state << " (max error " << during.max_distance_m << " m)";
         if (!flying(observer_.snapshot())) return fail(r, "not flying after the rejoin");
@@ -217,7 +235,7 @@ class Bench {
     }
     r.plant_stall_ms = plant_stall();
     if (r.plant_stall_ms > 0) state << "; plant stalled " << static_cast<int>(r.plant_stall_ms) << " ms";
-    r.end_state = state.str();
+    r.end_state = (r.as_defined ? "" : "NOT THE DEFINED SAFE STATE: ") + state.str();
     r.ok = true;
     return r;
   }
@@ -266,6 +284,7 @@ class Bench {
   }
 
   const FaultKind& kind_;
+  double command_timeout_ms_;
   Observer observer_;
   RealtimeStack stack_;
   std::size_t plant_log_at_ = 0;
@@ -287,6 +306,7 @@ int main(int argc, char** argv) {
       "mocap-kill,mocap-stop,controller-kill,controller-stop,setpoint-kill,setpoint-stop,logger-kill,logger-"
       "stop";
   std::string plant_config, controller_config, label;
+  double command_timeout_s = 0.05;
   std::filesystem::path out = own_dir().parent_path() / "bench" / "faults.json";
   std::filesystem::path runs;
   CLI::App app{
@@ -301,6 +321,10 @@ int main(int argc, char** argv) {
   app.add_option("--faults", faults, "Comma-separated faults")->capture_default_str();
   app.add_option("--plant-config", plant_config, "--config for pf-plant (e.g. a shorter command timeout)");
   app.add_option("--controller-config", controller_config, "--config for pf-controller");
+  app.add_option("--command-timeout", command_timeout_s,
+                 "The plant's safety.command_timeout_s [s], what a controller fault's cut is judged by")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--label", label, "Name of this run in the JSON");
   app.add_option("--out", out, "JSON results")->capture_default_str();
   app.add_option("--runs", runs, "Directory for the services' logs (default: beside --out)");
@@ -331,28 +355,31 @@ int main(int argc, char** argv) {
     // A failed repetition leaves the stack in an unknown state: the next one gets a fresh stack.
     for (int attempt = 1; static_cast<int>(reps.size()) < repeat; ++attempt) {
       options.dir = runs / kind->id / ("stack-" + std::to_string(attempt));
-      Bench bench(*kind, options);
+      Bench bench(*kind, options, command_timeout_s * 1000.0);
       std::string why;
-      if (!bench.start(&why)) {
+      bool ok = bench.start(&why);
+      if (!ok) {
         Repetition r;
         r.end_state = "FAILED: " + why;
         reps.push_back(r);
         std::cerr << kind->id << " #" << reps.size() << ": " << r.end_state << std::endl;
       }
-      while (static_cast<int>(reps.size()) < repeat && (reps.empty() || reps.back().ok)) {
+      while (ok && static_cast<int>(reps.size()) < repeat) {
         reps.push_back(bench.repeat());
+        ok = reps.back().ok;
         std::cerr << kind->id << " #" << reps.size() << ": detection "
                   << cell(reps.back().detection_ms, "%.1f") << " ms, rejoin "
                   << cell(reps.back().rejoin_ms, "%.1f") << " ms; " << reps.back().end_state << std::endl;
       }
       bench.stop();
     }
-    std::vector<double> detection, rejoin;
+    std::vector<double> detection, rejoin, since_last;
     json states = json::array();
     for (const auto& r : reps) {
-      failed += r.ok ? 0 : 1;
+      failed += r.ok && r.as_defined ? 0 : 1;
       worst_stall = std::max(worst_stall, r.plant_stall_ms);
       if (r.detection_ms) detection.push_back(*r.detection_ms);
+      if (r.since_last_ms) since_last.push_back(*r.since_last_ms);
       if (r.rejoin_ms) rejoin.push_back(*r.rejoin_ms);
       states.push_back(r.end_state);
     }
@@ -363,10 +390,11 @@ int main(int argc, char** argv) {
       return v && kind->period_ms > 0 ? std::optional<double>(*v / kind->period_ms) : std::optional<double>();
     };
     const auto d50 = stat(detection, 0.5), dmax = stat(detection, 1.0), r50 = stat(rejoin, 0.5),
-               rmax = stat(rejoin, 1.0);
+               rmax = stat(rejoin, 1.0), l50 = stat(since_last, 0.5), lmax = stat(since_last, 1.0);
     auto j = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
     // The table shows the first successful repetition's end state, and how many failed.
-    const auto first_ok = std::find_if(reps.begin(), reps.end(), [](const Repetition& r) { return r.ok; });
+    const auto first_ok =
+        std::find_if(reps.begin(), reps.end(), [](const Repetition& r) { return r.ok && r.as_defined; });
     std::string end_state = first_ok == reps.end() ? reps.front().end_state : first_ok->end_state;
     if (failed > 0)
       end_state = std::to_string(failed) + " of " + std::to_string(reps.size()) + " FAILED; " + end_state;
@@ -379,6 +407,11 @@ int main(int argc, char** argv) {
                        {"rejoined_by", kind->rejoined},
                        {"detection_ms", detection},
                        {"rejoin_ms", rejoin},
+                       {"since_last_input_ms", since_last},
+                       {"since_last_input_p50_ms", j(l50)},
+                       {"since_last_input_max_ms", j(lmax)},
+                       {"since_last_input_p50_periods", j(periods(l50))},
+                       {"since_last_input_max_periods", j(periods(lmax))},
                        {"detection_p50_ms", j(d50)},
                        {"detection_max_ms", j(dmax)},
                        {"detection_p50_periods", j(periods(d50))},
@@ -387,18 +420,20 @@ int main(int argc, char** argv) {
                        {"rejoin_max_ms", j(rmax)},
                        {"end_states", states}});
     char row[512];
-    std::snprintf(row, sizeof row, "%-16s %2zu  %9s %9s  %8s %8s  %9s %9s  %9s  %s", kind->id.c_str(),
-                  reps.size(), cell(d50, "%.1f").c_str(), cell(dmax, "%.1f").c_str(),
+    std::snprintf(row, sizeof row, "%-16s %2zu  %9s %9s  %7s %7s  %9s %7s  %9s %9s  %9s  %s",
+                  kind->id.c_str(), reps.size(), cell(d50, "%.1f").c_str(), cell(dmax, "%.1f").c_str(),
                   cell(periods(d50), "%.1f").c_str(), cell(periods(dmax), "%.1f").c_str(),
-                  cell(r50, "%.1f").c_str(), cell(rmax, "%.1f").c_str(), cell(worst_stall, "%.0f").c_str(),
-                  end_state.c_str());
+                  cell(l50, "%.1f").c_str(), cell(periods(l50), "%.1f").c_str(), cell(r50, "%.1f").c_str(),
+                  cell(rmax, "%.1f").c_str(), cell(worst_stall, "%.0f").c_str(), end_state.c_str());
     rows.push_back(row);
   }
 
-  std::printf("%-16s %2s  %9s %9s  %8s %8s  %9s %9s  %9s  %s\n", "fault", "n", "detect", "detect", "periods",
-              "periods", "rejoin", "rejoin", "plant", "end state");
-  std::printf("%-16s %2s  %9s %9s  %8s %8s  %9s %9s  %9s\n", "", "", "p50 [ms]", "max [ms]", "p50", "max",
-              "p50 [ms]", "max [ms]", "stall[ms]");
+  // "since last": from the last sample of the lost input received before the signal, which is
+  // where the watchdog's timeout starts.
+  std::printf("%-16s %2s  %9s %9s  %7s %7s  %9s %7s  %9s %9s  %9s  %s\n", "fault", "n", "detect", "detect",
+              "periods", "periods", "since", "periods", "rejoin", "rejoin", "plant", "end state");
+  std::printf("%-16s %2s  %9s %9s  %7s %7s  %9s %7s  %9s %9s  %9s\n", "", "", "p50 [ms]", "max [ms]", "p50",
+              "max", "last p50", "p50", "p50 [ms]", "max [ms]", "stall[ms]");
   for (const auto& r : rows) std::printf("%s\n", r.c_str());
   const json doc = {{"benchmark", "faults-realtime"},
                     {"label", label},
