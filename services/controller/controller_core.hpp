@@ -61,7 +61,10 @@ class ControllerCore {
   Mode mode() const { return mode_; }
   // "" while flying normally; otherwise why not (fits the IDL's string<160>).
   const std::string& mode_reason() const { return reason_; }
-  bool landed() const { return landed_; }  // the failsafe descent has finished: motors off
+  bool landed() const { return landed_; }
+  // Failsafe because the IMU went silent: the service then sends nothing at all, so the vehicle's
+  // own timeout cuts the motors and disarms it, even if samples come back.
+  bool imu_lost() const { return mode_ == Mode::Failsafe && cause_ == Cause::ImuLost; }  // the failsafe descent has finished: motors off
 
   uint64_t setpoints_rejected() const { return setpoints_rejected_; }
   uint64_t poses_rejected() const { return poses_rejected_; }

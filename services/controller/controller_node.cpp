@@ -167,7 +167,7 @@ bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
   ++imu_steps_;
   if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0)
     publish_status(imu.stamp_ns(), now_ns);
-  if (!out) return false;
+  if (!out || core_.imu_lost()) return false;
   // Not armed: nothing to fly, but the stream stays fresh and says whether the inputs are, for
   // the vehicle's arming check. A vehicle armed while this controller missed the ARM gets no
   // thrust from it.

@@ -159,6 +159,18 @@ class FaultRun {
       out << "\n  controller: mode " << int(s.controller->mode()) << ", inputs fresh "
           << s.controller->inputs_fresh() << ": " << s.controller->mode_reason().to_string();
     }
+    // Lines that name a stalled process: a Fast DDS write or receive blocked on the SHM port lock
+    // of a killed process, or the plant falling behind its clock.
+    std::string stalls;
+    for (Service svc : kServices) {
+      std::istringstream log(stack_.log_text(svc));
+      for (std::string line; std::getline(log, line);) {
+        if (line.find("Interprocess mutex timeout") != std::string::npos ||
+            line.find(" late by ") != std::string::npos)
+          stalls += "\n    " + line;
+      }
+    }
+    if (!stalls.empty()) out << "\n  stalls:" << stalls;
     for (Service svc : kServices)
       out << "\n--- " << stack_.process(svc).log().string() << "\n" << tail(stack_.log_text(svc), 12);
     return out.str();
@@ -318,7 +330,7 @@ class FaultRun {
     const Watch w = observer_.watch();
     const Snapshot s = observer_.snapshot();
     EXPECT_EQ(s.failsafe_statuses, failsafe_before_)
-        << "FAILSAFE " << when << ": " << w.first_failsafe_reason;
+        << "FAILSAFE " << when << ": " << w.first_failsafe_reason << state();
     EXPECT_FALSE(w.disarmed_seen) << "vehicle disarmed " << when << state();
     // On the square a corner may have changed just before the fault: samples count once the
     // set-point has been in force for kSetpointSettle, and the hold outlasts that.
