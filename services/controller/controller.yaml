@@ -12,3 +12,9 @@ failsafe:
   vertical_gain_per_s: 3.0
   ground_z_m: 0.0
   touchdown_margin_m: 0.3     # motors off once the dead-reckoned height is this far below ground
+# Several set-point sources (mission, joystick): the fresh claim of highest priority commands. When
+# the owner changes, the set-point slews to the new owner's at this speed on top of the new owner's
+# own, so it never jumps.
+handover:
+  speed_mps: 1.0
+  yaw_rate_rad_s: 1.0

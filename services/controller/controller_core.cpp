@@ -55,14 +55,16 @@ ControllerCore::ControllerCore(const control::ControllerProfile& profile, const 
       imu_limit_ns_(to_ns(failsafe_.imu_timeout_s)),
       setpoint_limit_ns_(to_ns(failsafe_.setpoint_timeout_s)) {}
 
-bool ControllerCore::accept_setpoint(const control::Reference& r, uint64_t now_ns) {
+bool ControllerCore::admit_setpoint(const control::Reference& r) {
   const bool valid = r.position.allFinite() && r.velocity.allFinite() && std::isfinite(r.yaw) &&
                      r.position.cwiseAbs().maxCoeff() <= kMaxCoordinate &&
                      r.velocity.cwiseAbs().maxCoeff() <= kMaxSpeed;
-  if (!valid) {
-    ++setpoints_rejected_;
-    return false;
-  }
+  if (!valid) ++setpoints_rejected_;
+  return valid;
+}
+
+bool ControllerCore::accept_setpoint(const control::Reference& r, uint64_t now_ns) {
+  if (!admit_setpoint(r)) return false;
   reference_ = r;
   setpoint_fresh_ns_ = now_ns;
   if (setpoint_stale_) {
@@ -82,8 +84,13 @@ bool ControllerCore::on_pose(const Eigen::Vector3d& position, const Eigen::Quate
     return false;
   }
   // Real motion capture is never bit-exact twice while the vehicle flies: a repeat is a bridge
-  // re-sending its last frame. Not while Idle or Failsafe: an ideal simulated vehicle at rest repeats.
-  if (mode_ == Mode::Flying && failsafe_.detect_frozen_pose && last_pose_ &&
+  // re-sending its last frame. Not while Idle or Failsafe, nor while armed but resting on the ground
+  // with about its weight in thrust or less (waiting for a take-off): an ideal simulated vehicle at
+  // rest repeats. Once the thrust clearly lifts it, a pose that does not move is frozen again.
+  const auto& pbc = pbc_.config();
+  const bool resting = last_output_.thrust <= kRestingThrustRatio * pbc.mass_kg * pbc.gravity &&
+                       position.z() <= failsafe_.ground_z_m + kRestingHeightM;
+  if (mode_ == Mode::Flying && failsafe_.detect_frozen_pose && !resting && last_pose_ &&
       position == last_pose_->position && orientation.coeffs() == last_pose_->orientation.coeffs()) {
     ++poses_frozen_;
     ++poses_frozen_since_fresh_;
@@ -104,10 +111,9 @@ bool ControllerCore::on_pose(const Eigen::Vector3d& position, const Eigen::Quate
   return true;
 }
 
-std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(const Eigen::Quaterniond& q,
-                                                                       const Eigen::Vector3d& omega_body,
-                                                                       uint64_t now_ns,
-                                                                       const std::optional<Eigen::Vector3d>& accel_body) {
+std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(
+    const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body, uint64_t now_ns,
+    const std::optional<Eigen::Vector3d>& accel_body) {
   if (!q.coeffs().allFinite() || !omega_body.allFinite()) {
     ++imu_rejected_;
     check(now_ns);
@@ -118,8 +124,10 @@ std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(const Eig
   // A measured specific force describes the interval that just ended, as the last command was
   // meant to; measured, it also holds when the vehicle's mass or motors differ from the model.
   const control::PbcConfig& model = pbc_.config();
-  if (accel_body && accel_body->allFinite()) interval_accel_z_ = (q * *accel_body).z() - model.gravity;
-  else interval_accel_z_ = commanded_accel_z_;
+  if (accel_body && accel_body->allFinite())
+    interval_accel_z_ = (q * *accel_body).z() - model.gravity;
+  else
+    interval_accel_z_ = commanded_accel_z_;
   dead_reckon(now_ns);
   check(now_ns);
   if (auto_arm_due(now_ns)) enter_flying(now_ns);
@@ -286,9 +294,9 @@ control::AttitudeLoopOutput ControllerCore::descent(const Eigen::Quaterniond& q,
   const control::PbcConfig& c = pbc_.config();
   // PI on the vertical speed: the integral takes up what the model's hover thrust gets wrong
   // (mass, motors), which a measured specific force reveals.
-  const double accel =
-      std::clamp(f.vertical_gain_per_s * (-f.descent_speed_mps - vz_est_) + kDescentIntegralGain * descent_integral_,
-                 -f.descent_accel_mps2, f.descent_accel_mps2);
+  const double accel = std::clamp(
+      f.vertical_gain_per_s * (-f.descent_speed_mps - vz_est_) + kDescentIntegralGain * descent_integral_,
+      -f.descent_accel_mps2, f.descent_accel_mps2);
   const double cos_tilt = (q * Eigen::Vector3d::UnitZ()).z();
   const double thrust = std::max(0.0, c.mass_kg * (c.gravity + accel) / std::max(cos_tilt, kMinCosTilt));
   return pbc_.attitude_towards(level_, thrust, q, omega_body);

@@ -36,6 +36,8 @@ class ControllerCore {
 
   // Refuses non-finite or absurd set-points (counted); the last valid one stays in force.
   bool accept_setpoint(const control::Reference& reference, uint64_t now_ns);
+  // The same check without taking the set-point (for a source that is not in command): counted too.
+  bool admit_setpoint(const control::Reference& reference);
   // A mocap sample. Rejected (counted, age not refreshed) when not tracked or not finite; while
   // Flying with detect_frozen_pose, one bit-identical to the previous valid pose is counted in
   // poses_frozen() and does not refresh the age either. Returns whether the position loop ran
@@ -48,9 +50,9 @@ class ControllerCore {
   // refreshed): send nothing, so the vehicle keeps its last command until its own timeout.
   // `accel_body`, the IMU's specific force [m/s^2] if it has one, feeds the descent's dead
   // reckoning; without it the reckoning uses the thrust this core commanded.
-  std::optional<control::AttitudeLoopOutput> on_attitude(const Eigen::Quaterniond& q,
-                                                         const Eigen::Vector3d& omega_body, uint64_t now_ns,
-                                                         const std::optional<Eigen::Vector3d>& accel_body = {});
+  std::optional<control::AttitudeLoopOutput> on_attitude(
+      const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body, uint64_t now_ns,
+      const std::optional<Eigen::Vector3d>& accel_body = {});
   // Evaluates the ages (and the descent's touchdown); true when the mode or its reason changed.
   // Called from on_attitude, and by the service on a timer so a silent IMU is noticed.
   bool check(uint64_t now_ns);
@@ -64,7 +66,9 @@ class ControllerCore {
   bool landed() const { return landed_; }
   // Failsafe because the IMU went silent: the service then sends nothing at all, so the vehicle's
   // own timeout cuts the motors and disarms it, even if samples come back.
-  bool imu_lost() const { return mode_ == Mode::Failsafe && cause_ == Cause::ImuLost; }  // the failsafe descent has finished: motors off
+  bool imu_lost() const {
+    return mode_ == Mode::Failsafe && cause_ == Cause::ImuLost;
+  }  // the failsafe descent has finished: motors off
 
   uint64_t setpoints_rejected() const { return setpoints_rejected_; }
   uint64_t poses_rejected() const { return poses_rejected_; }
@@ -123,7 +127,11 @@ class ControllerCore {
   bool descent_established_ = false;
   std::optional<uint64_t> still_since_ns_;  // the descent stopped (on the ground) since then
   static constexpr uint64_t kStillForLandingNs = 500'000'000;
-  static constexpr double kDescentIntegralGain = 3.0;  // [1/s^2], the mass-error tests settle with it inside a 3 s descent
+  // A pose this close to the ground may repeat while the thrust is at most this much of the weight.
+  static constexpr double kRestingHeightM = 0.05;
+  static constexpr double kRestingThrustRatio = 1.05;
+  static constexpr double kDescentIntegralGain =
+      3.0;                         // [1/s^2], the mass-error tests settle with it inside a 3 s descent
   double descent_integral_ = 0.0;  // integral of the vertical speed error [m]
   static constexpr uint64_t kIntegrateAfterNs = 500'000'000;
   std::optional<uint64_t> failsafe_since_ns_;

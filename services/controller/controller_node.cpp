@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+
 #include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
 
@@ -43,6 +45,9 @@ ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle,
       lockstep_(config.clock == service::ClockMode::Lockstep),
       fault_(service::parse_lockstep_fault(config.fault, lockstep_, {"stop"})),
       core_(profile, with_clock_defaults(config.failsafe, lockstep_)),
+      mux_(config.handover, std::isfinite(core_.failsafe_config().setpoint_timeout_s)
+                                ? static_cast<uint64_t>(core_.failsafe_config().setpoint_timeout_s * 1e9)
+                                : UINT64_MAX),
       health_(health) {
   const auto qos = lockstep_ ? dds::QosSet::Lockstep : dds::QosSet::Realtime;
   core_.set_arm_when_ready(lockstep_ && config_.arm_at_start);
@@ -111,18 +116,39 @@ void ControllerNode::handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns
   r.position = service::to_eigen(s.position());
   r.velocity = service::to_eigen(s.velocity());
   r.yaw = s.yaw();
-  if (!core_.accept_setpoint(r, now_ns)) {
+  if (!core_.admit_setpoint(r)) {
     // Rate-limited: a flood of bad set-points must not flood the log either.
     const uint64_t n = core_.setpoints_rejected();
     if (n <= 5 || n % 100 == 0) {
       spdlog::warn(
-          "dropped invalid set-point seq {} (NaN/inf or out of range); {} dropped so far; keeping ({}, {}, "
-          "{})",
-          s.seq(), n, core_.reference().position.x(), core_.reference().position.y(),
+          "dropped invalid set-point seq {} from '{}' (NaN/inf or out of range); {} dropped so far; keeping "
+          "({}, "
+          "{}, {})",
+          s.seq(), s.source().to_string(), n, core_.reference().position.x(), core_.reference().position.y(),
           core_.reference().position.z());
     }
+  } else {
+    mux_.offer(s.source().to_string(), s.priority(), s.released(), r, now_ns);
   }
+  apply_setpoint_mux(now_ns);
   on_mode_change(now_ns);
+}
+
+void ControllerNode::apply_setpoint_mux(uint64_t now_ns) {
+  const auto reference = mux_.update(now_ns);
+  if (!reference || mux_.version() == mux_applied_version_) return;
+  mux_applied_version_ = mux_.version();
+  core_.accept_setpoint(*reference, mux_.owner_received_ns());
+  if (!mux_owner_logged_ || mux_.owner() != *mux_owner_logged_) {
+    if (!mux_owner_logged_) {
+      spdlog::info("set-points from '{}'", mux_.owner());
+    } else {
+      spdlog::info("set-points from '{}' (was '{}'): hand-over slew from ({:.2f}, {:.2f}, {:.2f})",
+                   mux_.owner(), *mux_owner_logged_, reference->position.x(), reference->position.y(),
+                   reference->position.z());
+    }
+    mux_owner_logged_ = mux_.owner();
+  }
 }
 
 void ControllerNode::publish_status(uint64_t stamp_ns, uint64_t now_ns) {
@@ -141,10 +167,17 @@ void ControllerNode::publish_status(uint64_t stamp_ns, uint64_t now_ns) {
   st.setpoints_rejected(core_.setpoints_rejected());
   st.inputs_fresh(core_.inputs_fresh(now_ns));
   st.mode_reason(core_.mode_reason().substr(0, 160));
+  st.setpoint_source(mux_.owner().substr(0, 32));
+  const auto& reference = core_.reference();
+  st.reference_position(service::to_array(reference.position));
+  st.reference_velocity(service::to_array(reference.velocity));
+  st.reference_yaw(reference.yaw);
   status_writer_.write(st);
 }
 
 void ControllerNode::handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns) {
+  // Each position-loop step moves a hand-over slew on and notices an owner gone stale.
+  apply_setpoint_mux(now_ns);
   const bool ran = core_.on_pose(service::to_eigen(p.position()), service::to_eigen(p.orientation()),
                                  service::to_eigen(p.velocity()), p.tracking_valid(), p.stamp_ns(), now_ns);
   on_mode_change(now_ns);
@@ -162,7 +195,7 @@ bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
   last_imu_stamp_ns_ = imu.stamp_ns();
   const auto out =
       core_.on_attitude(service::to_eigen(imu.orientation()), service::to_eigen(imu.omega_body()), now_ns,
-                                     service::to_eigen(imu.accel_body()));
+                        service::to_eigen(imu.accel_body()));
   on_mode_change(now_ns);
   ++imu_steps_;
   if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0)

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "controller/controller_core.hpp"
+#include "controller/setpoint_mux.hpp"
 #include "dds/app.hpp"
 #include "support/clock_mode.hpp"
 #include "support/event_queue.hpp"
@@ -20,6 +21,7 @@ struct ControllerNodeConfig {
   FailsafeConfig failsafe;
   bool arm_at_start = true;  // lockstep: armed the first time its inputs are ready
   std::string fault;         // --fault stop@SECONDS (lockstep tests): no command from then on
+  HandoverLimits handover;   // between set-point sources
 };
 
 // Realtime defaults of the watchdog when the config leaves a timeout at 0 (lockstep: 2.5 periods).
@@ -44,6 +46,8 @@ class ControllerNode {
   void check(uint64_t now_ns);
   void publish_status(uint64_t stamp_ns, uint64_t now_ns);
   void on_mode_change(uint64_t now_ns);
+  // Forwards the mux's set-point to the core when it has news (a sample of the owner, a slew step).
+  void apply_setpoint_mux(uint64_t now_ns);
   bool try_answer_control();
 
   uint32_t vehicle_;
@@ -51,6 +55,9 @@ class ControllerNode {
   bool lockstep_;
   service::Fault fault_;
   ControllerCore core_;
+  SetpointMux mux_;
+  uint64_t mux_applied_version_ = 0;
+  std::optional<std::string> mux_owner_logged_;
   dds::HealthPublisher& health_;
   service::EventQueue<Event> events_;
   dds::Writer<pf::msg::ActuatorCommand> command_writer_;

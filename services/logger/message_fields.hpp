@@ -30,11 +30,14 @@ void visit_fields(const pf::msg::ImuState& m, V& v) {
 template <class V>
 void visit_fields(const pf::msg::Setpoint& m, V& v) {
     v("vehicle_id", m.vehicle_id());
+    v("source", m.source());
     v("stamp_ns", m.stamp_ns());
     v("seq", m.seq());
     v("position", m.position());
     v("velocity", m.velocity());
     v("yaw", m.yaw());
+    v("priority", m.priority());
+    v("released", m.released());
 }
 
 template <class V>
@@ -64,6 +67,10 @@ void visit_fields(const pf::msg::ControllerStatus& m, V& v) {
     v("setpoints_rejected", m.setpoints_rejected());
     v("inputs_fresh", m.inputs_fresh());
     v("mode_reason", m.mode_reason());
+    v("setpoint_source", m.setpoint_source());
+    v("reference_position", m.reference_position());
+    v("reference_velocity", m.reference_velocity());
+    v("reference_yaw", m.reference_yaw());
 }
 
 template <class V>
@@ -113,6 +120,7 @@ void visit_fields(const pf::msg::JoystickRaw& m, V& v) {
     v("device", m.device());
     v("axes", m.axes());
     v("buttons", m.buttons());
+    v("connected", m.connected());
 }
 
 template <class V>

@@ -1,11 +1,12 @@
 // pf-setpoint: publishes position/velocity/yaw set-points from a mission file.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "config/yaml_config.hpp"
 #include "dds/app.hpp"
-#include "support/close_guard.hpp"
 #include "setpoint/setpoint_node.hpp"
+#include "support/close_guard.hpp"
 
 namespace {
 
@@ -19,7 +20,7 @@ FileConfig load(const std::string& path) {
   FileConfig c;
   if (path.empty()) return c;
   const auto root = pf::config::Node::load_file(path);
-  root.require_keys_within({"source", "mission", "clock", "republish_period_s", "rate_hz"});
+  root.require_keys_within({"source", "mission", "clock", "republish_period_s", "rate_hz", "priority"});
   root.read_choice("source", c.source, {"mission"});
   root.read("mission", c.mission);
   std::string clock = pf::service::to_string(c.node.clock);
@@ -27,6 +28,7 @@ FileConfig load(const std::string& path) {
   c.node.clock = pf::service::parse_clock_mode(clock);
   root.read("republish_period_s", c.node.republish_period_s, {0.0, 3600.0});
   root.read("rate_hz", c.node.rate_hz, {0.1, 1000.0});
+  root.read("priority", c.node.priority, {1, 255});
   return c;
 }
 
@@ -38,7 +40,8 @@ int main(int argc, char** argv) {
       "pf-setpoint: set-point publisher. Source: a mission file of time-stamped waypoints (the\n"
       "paper's square ships as 'square'); a waypoint holds from its time until the next one's.\n"
       "  reads:  pf/lockstep/clock (lockstep: mission time = simulated time)\n"
-      "  writes: pf/setpoint (Setpoint), pf/lockstep/ack (lockstep), pf/health\n"
+      "  writes: pf/setpoint (Setpoint, source 'mission', priority 100: a joystick at 200 takes\n"
+      "          over), pf/lockstep/ack (lockstep), pf/health\n"
       "A malformed mission (NaN, unknown key, out-of-range value) is refused at start with the\n"
       "file, the key and the reason.",
       "pf-setpoint"};

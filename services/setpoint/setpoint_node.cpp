@@ -11,9 +11,14 @@ namespace pf::setpoint {
 
 SetpointNode::SetpointNode(dds::Participant& participant, uint32_t vehicle, SetpointSource& source,
                            SetpointNodeConfig config)
-    : vehicle_(vehicle), source_(source), config_(config), fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep, {"stop"})) {
+    : vehicle_(vehicle),
+      source_(source),
+      config_(config),
+      fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
+                                           {"stop"})) {
   writer_ = participant.make_writer<pf::msg::SetpointPubSubType>(
-      dds::kSetpoint, config_.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep);
+      dds::kSetpoint,
+      config_.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep);
   if (config_.clock == service::ClockMode::Lockstep) {
     ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
     clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
@@ -31,16 +36,21 @@ void SetpointNode::publish(const control::Reference& r, uint64_t stamp_ns) {
   }
   pf::msg::Setpoint m;
   m.vehicle_id(vehicle_);
+  m.source(config_.source_name);
+  m.priority(static_cast<uint8_t>(config_.priority));
   m.stamp_ns(stamp_ns);
   m.seq(published_);
   m.position(service::to_array(r.position));
   m.velocity(service::to_array(r.velocity));
   m.yaw(r.yaw);
   if (writer_.write(m)) ++published_;
-  spdlog::debug("set-point {} at t = {} ns: ({}, {}, {})", published_, stamp_ns, r.position.x(), r.position.y(), r.position.z());
+  spdlog::debug("set-point {} at t = {} ns: ({}, {}, {})", published_, stamp_ns, r.position.x(),
+                r.position.y(), r.position.z());
 }
 
-int SetpointNode::run() { return config_.clock == service::ClockMode::Lockstep ? run_lockstep() : run_realtime(); }
+int SetpointNode::run() {
+  return config_.clock == service::ClockMode::Lockstep ? run_lockstep() : run_realtime();
+}
 
 int SetpointNode::run_lockstep() {
   uint64_t acked_step = UINT64_MAX;

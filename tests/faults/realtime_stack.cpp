@@ -141,6 +141,8 @@ const char* name(Service s) {
       return "setpoint";
     case Service::Logger:
       return "logger";
+    case Service::Joystick:
+      return "joystick";
   }
   return "?";
 }
@@ -150,7 +152,7 @@ const char* name(Service s) {
 
 RealtimeStack::RealtimeStack(StackOptions options) : options_(std::move(options)) {
   std::filesystem::create_directories(options_.dir);
-  for (Service s : kServices) processes_[s] = std::make_unique<Process>();
+  for (Service s : options_.services) processes_[s] = std::make_unique<Process>();
 }
 
 RealtimeStack::~RealtimeStack() = default;
@@ -175,8 +177,17 @@ std::vector<std::string> RealtimeStack::argv(Service s, int start) {
     }
     case Service::Mocap:
       return {exe("pf-mocap"), "--clock", "realtime", "--profile", "lab", "--domain", domain};
-    case Service::Setpoint:
-      return {exe("pf-setpoint"), "--clock", "realtime", "--mission", options_.mission, "--domain", domain};
+    case Service::Setpoint: {
+      std::vector<std::string> a = {exe("pf-setpoint"), "--clock",  "realtime", "--mission",
+                                    options_.mission,   "--domain", domain};
+      if (!options_.setpoint_config.empty()) a.insert(a.end(), {"--config", options_.setpoint_config});
+      return a;
+    }
+    case Service::Joystick: {
+      std::vector<std::string> a = {exe("pf-joystick"), "--domain", domain};
+      a.insert(a.end(), options_.joystick_args.begin(), options_.joystick_args.end());
+      return a;
+    }
     case Service::Logger: {
       const auto mcap = options_.dir / ("recording-" + std::to_string(start) + ".mcap");
       recordings_.push_back(mcap);
@@ -213,7 +224,7 @@ bool RealtimeStack::start(Service s, std::string* error) {
 
 bool RealtimeStack::start_all(std::string* error) {
   // The plant first: the other services then see its writers as soon as they exist.
-  for (Service s : kServices) {
+  for (Service s : options_.services) {
     if (!start(s, error)) return false;
   }
   return true;
@@ -221,7 +232,7 @@ bool RealtimeStack::start_all(std::string* error) {
 
 std::vector<std::string> RealtimeStack::dead(std::optional<Service> except) {
   std::vector<std::string> out;
-  for (Service s : kServices) {
+  for (Service s : options_.services) {
     if (except && *except == s) continue;
     Process& p = *processes_.at(s);
     if (!p.running()) {
@@ -248,12 +259,12 @@ int RealtimeStack::arm(double wait_ready_s, std::string* output) {
 }
 
 std::map<Service, int> RealtimeStack::stop_all(Seconds timeout) {
-  for (Service s : kServices) {
+  for (Service s : options_.services) {
     if (processes_.at(s)->running()) processes_.at(s)->signal(SIGTERM);
   }
   const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
   std::map<Service, int> out;
-  for (Service s : kServices) {
+  for (Service s : options_.services) {
     Process& p = *processes_.at(s);
     const auto left = std::max(Seconds(0.0), std::chrono::duration_cast<Seconds>(end - Clock::now()));
     auto st = p.wait(left);

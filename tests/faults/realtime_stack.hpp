@@ -64,7 +64,7 @@ bool exited_zero(const std::optional<int>& wait_status);
 int run_program(const std::vector<std::string>& argv, const std::filesystem::path& out_file,
                 const std::filesystem::path& err_file, Seconds timeout);
 
-enum class Service { Plant, Controller, Mocap, Setpoint, Logger };
+enum class Service { Plant, Controller, Mocap, Setpoint, Logger, Joystick };
 inline constexpr std::array<Service, 5> kServices = {Service::Plant, Service::Controller, Service::Mocap,
                                                      Service::Setpoint, Service::Logger};
 const char* name(Service s);  // "plant", "controller", ...
@@ -79,6 +79,10 @@ struct StackOptions {
   // pf-plant --duration: 0 runs until stopped. A bound keeps the 500 Hz plant from running on
   // forever if this process is killed (a ctest timeout) before it could stop its children.
   double plant_duration_s = 0.0;
+  // What start_all starts (in this order), stops and reports on: the five by default.
+  std::vector<Service> services{kServices.begin(), kServices.end()};
+  std::vector<std::string> joystick_args;  // pf-joystick: e.g. --device FIFO --config FILE
+  std::string setpoint_config;             // --config for pf-setpoint; empty: its defaults
 };
 
 // The realtime stack: pf-plant --clock realtime, pf-controller --profile lab, pf-mocap, pf-setpoint

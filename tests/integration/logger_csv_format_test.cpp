@@ -32,18 +32,21 @@ TEST(CsvFormat, HeadersFollowIdlOrderAndAxisNaming) {
               "vehicle_id,stamp_ns,frame_number,tracking_valid,position_x,position_y,position_z,"
               "orientation_w,orientation_x,orientation_y,orientation_z,velocity_x,velocity_y,velocity_z");
     EXPECT_EQ(join(csv_columns<pf::msg::Setpoint>()),
-              "vehicle_id,stamp_ns,seq,position_x,position_y,position_z,velocity_x,velocity_y,velocity_z,yaw");
+              "vehicle_id,source,stamp_ns,seq,position_x,position_y,position_z,velocity_x,velocity_y,velocity_z,yaw,"
+              "priority,released");
     EXPECT_EQ(join(csv_columns<pf::msg::ActuatorCommand>()),
               "vehicle_id,stamp_ns,state_stamp_ns,seq,thrust,torque_body_x,torque_body_y,torque_body_z,controller_mode,inputs_fresh");
     EXPECT_EQ(join(csv_columns<pf::msg::ControllerStatus>()),
               "vehicle_id,stamp_ns,mode,force_world_x,force_world_y,force_world_z,q_desired_w,q_desired_x,"
               "q_desired_y,q_desired_z,omega_desired_x,omega_desired_y,omega_desired_z,thrust,"
               "position_error_x,position_error_y,position_error_z,velocity_error_x,velocity_error_y,"
-              "velocity_error_z,attitude_error_x,attitude_error_y,attitude_error_z,setpoints_rejected,inputs_fresh,mode_reason");
+              "velocity_error_z,attitude_error_x,attitude_error_y,attitude_error_z,setpoints_rejected,inputs_fresh,mode_reason,"
+              "setpoint_source,reference_position_x,reference_position_y,reference_position_z,reference_velocity_x,"
+              "reference_velocity_y,reference_velocity_z,reference_yaw");
     EXPECT_EQ(join(csv_columns<pf::msg::ImuState>()),
               "vehicle_id,stamp_ns,seq,orientation_w,orientation_x,orientation_y,orientation_z,"
               "omega_body_x,omega_body_y,omega_body_z,accel_body_x,accel_body_y,accel_body_z");
-    EXPECT_EQ(join(csv_columns<pf::msg::JoystickRaw>()), "vehicle_id,stamp_ns,device,axes,buttons");
+    EXPECT_EQ(join(csv_columns<pf::msg::JoystickRaw>()), "vehicle_id,stamp_ns,device,axes,buttons,connected");
     EXPECT_EQ(join(csv_columns<pf::msg::NodeHealth>()), "vehicle_id,node,stamp_ns,state,pid,detail");
     EXPECT_EQ(join(csv_columns<pf::msg::LockstepClock>()),
               "vehicle_id,step,stamp_ns,phase,mocap_count,setpoint_count,imu_count,command_count,status_count");
@@ -89,14 +92,14 @@ TEST(CsvFormat, SequencesJoinWithSemicolonsAndStringsQuoteOnlyWhenNeeded) {
     joystick.buttons({true, false, true});
     std::string row;
     append_csv_row(joystick, row);
-    EXPECT_EQ(row, "1,5,/dev/input/js0,-32767;0;32767,1;0;1");
+    EXPECT_EQ(row, "1,5,/dev/input/js0,-32767;0;32767,1;0;1,0");
 
     joystick.device("pad, \"left\"");
     joystick.axes({});
     joystick.buttons({});
     row.clear();
     append_csv_row(joystick, row);
-    EXPECT_EQ(row, "1,5,\"pad, \"\"left\"\"\",,");
+    EXPECT_EQ(row, "1,5,\"pad, \"\"left\"\"\",,,0");
 }
 
 TEST(CsvFormat, DoublesRoundTripBitExact) {

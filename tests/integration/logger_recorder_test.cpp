@@ -407,7 +407,7 @@ TEST(Recorder, EndHandshakeAcksOnlyAfterEverySampleIsOnDisk) {
     recorder.finish();
     // Header-only files exist for topics nobody published.
     EXPECT_EQ(read_lines(dir.path() / "pf_joystick_raw.csv"),
-              (std::vector<std::string>{"vehicle_id,stamp_ns,device,axes,buttons"}));
+              (std::vector<std::string>{"vehicle_id,stamp_ns,device,axes,buttons,connected"}));
     expect_csv(dir.path() / "pf_sim_truth.csv", truth);
     expect_csv(dir.path() / "pf_lockstep_ack.csv", acks);
     EXPECT_EQ(read_summary(dir.path())["topics"]["pf/vehicle/imu"]["count"], imu.size() + 1);

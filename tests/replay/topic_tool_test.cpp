@@ -72,10 +72,11 @@ TEST_F(TopicTool, EchoCsvUsesLoggerColumns) {
     const auto r = run({bin("pf-topic"), "echo", "pf/setpoint", "--csv", "--count", "2", "--domain", "155"}, dir_,
                        std::chrono::seconds(60));
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(r.out.rfind("vehicle_id,stamp_ns,seq,position_x,position_y,position_z,velocity_x,velocity_y,velocity_z,yaw\n", 0),
+    EXPECT_EQ(r.out.rfind("vehicle_id,source,stamp_ns,seq,position_x,position_y,position_z,velocity_x,velocity_y,velocity_z,yaw,"
+                          "priority,released\n", 0),
               0u)
         << r.out;
-    EXPECT_NE(r.out.find(",1.5,-2.25,3,0,0,0,0.5\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(",1.5,-2.25,3,0,0,0,0.5,0,0\n"), std::string::npos) << r.out;
 }
 
 TEST_F(TopicTool, HzPrintsAverageRate) {

@@ -8,6 +8,14 @@ add_executable(pf_core_tests
   mission_test.cpp
   controller_core_test.cpp
   plant_test.cpp
-  vehicle_test.cpp)
+  vehicle_test.cpp
+  setpoint_mux_test.cpp)
 target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core pf_vehicle GTest::gtest_main pf_warnings)
 gtest_discover_tests(pf_core_tests PROPERTIES LABELS unit)
+
+add_executable(pf_joystick_tests
+  joystick_test.cpp
+  joystick_integrator_test.cpp
+  joystick_device_test.cpp)
+target_link_libraries(pf_joystick_tests PRIVATE pf_joystick GTest::gtest_main pf_warnings)
+gtest_discover_tests(pf_joystick_tests PROPERTIES LABELS unit)

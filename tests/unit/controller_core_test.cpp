@@ -227,7 +227,8 @@ struct Flight {
         accel = on_ground ? Vector3d(truth.orientation.conjugate() * Vector3d(0, 0, params.gravity))
                           : Vector3d(0, 0, command.thrust / params.mass_kg);
       }
-      if (const auto out = core.on_attitude(truth.orientation, truth.omega_body, now_ns, accel)) command = *out;
+      if (const auto out = core.on_attitude(truth.orientation, truth.omega_body, now_ns, accel))
+        command = *out;
     } else {
       core.check(now_ns);
     }
@@ -582,4 +583,25 @@ TEST(ControllerCoreFailsafe, MeasuredAccelerationKeepsTheDescentSoftDespiteAMass
     EXPECT_EQ(f.command.thrust, 0.0);
     EXPECT_EQ(f.truth.position.z(), 0.0);
   }
+}
+
+TEST(ControllerCore, ArmedOnTheGroundAnIdenticalPoseIsNotFrozenUntilTheThrustCouldLiftIt) {
+  auto core = make_core();
+  ASSERT_TRUE(core.accept_setpoint(at(0, 0, 0), 0));  // armed, waiting for a take-off
+  uint64_t t = 0;
+  for (int i = 0; i < 100; ++i, t += ms(10)) {  // 1 s of an ideal mocap of a vehicle at rest
+    core.on_pose(Vector3d::Zero(), kLevel, Vector3d::Zero(), true, t, t);
+    for (int k = 0; k < 5; ++k) core.on_attitude(kLevel, Vector3d::Zero(), t + ms(2 * k));
+  }
+  EXPECT_EQ(core.mode(), controller::Mode::Flying) << core.mode_reason();
+  EXPECT_EQ(core.poses_frozen(), 0u);
+  // Take-off asked for: the thrust exceeds the weight, and a pose that still does not move is frozen.
+  ASSERT_TRUE(core.accept_setpoint(at(0, 0, 1), t));
+  for (int i = 0; i < 10; ++i, t += ms(10)) {
+    core.on_pose(Vector3d::Zero(), kLevel, Vector3d::Zero(), true, t, t);
+    for (int k = 0; k < 5; ++k) core.on_attitude(kLevel, Vector3d::Zero(), t + ms(2 * k));
+  }
+  EXPECT_GT(core.poses_frozen(), 0u);
+  EXPECT_EQ(core.mode(), controller::Mode::Failsafe);
+  EXPECT_TRUE(contains(core.mode_reason(), "frozen since")) << core.mode_reason();
 }

@@ -8,11 +8,32 @@
 
 namespace pf::report {
 namespace {
+// RFC 4180 cells: a quoted cell may hold commas and doubled quotes (the logger quotes free text).
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
-  std::stringstream in(line);
-  for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(std::move(cell));
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  out.push_back(std::move(cell));
   return out;
 }
 }  // namespace
@@ -55,6 +76,8 @@ double CsvTable::number(std::size_t row, std::size_t column) const {
   }
   return v;
 }
+
+const std::string& CsvTable::text(std::size_t row, std::size_t column) const { return cells_[row][column]; }
 
 uint64_t CsvTable::integer(std::size_t row, std::size_t column) const {
   const std::string& s = cells_[row][column];

@@ -1,5 +1,6 @@
 #pragma once
-// A CSV file with a header line, read whole; columns looked up by name.
+// A CSV file with a header line, read whole; columns looked up by name. Quoted cells (RFC 4180)
+// may hold commas; a line break inside quotes is not supported (the logger writes none).
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -13,6 +14,7 @@ class CsvTable {
   std::size_t column(const std::string& name) const;  // throws naming the file and the column
   double number(std::size_t row, std::size_t column) const;
   uint64_t integer(std::size_t row, std::size_t column) const;
+  const std::string& text(std::size_t row, std::size_t column) const;
 
  private:
   std::string path_;
