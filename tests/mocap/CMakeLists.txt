@@ -1,0 +1,3 @@
+add_executable(pf_natnet_tests natnet_test.cpp)
+target_link_libraries(pf_natnet_tests PRIVATE pf_natnet pf_natnet_emulator GTest::gtest_main pf_warnings)
+gtest_discover_tests(pf_natnet_tests PROPERTIES LABELS unit)
