@@ -7,8 +7,10 @@
 
 namespace pf::mocap {
 
-// Chooses the backend by its type string (config `backend:`). Unknown names are refused.
-std::unique_ptr<MocapBackend> make_backend(const MocapConfig& config, dds::Participant& participant, uint32_t vehicle,
+// Chooses the backend by `type:` (sim, mock, natnet, vrpn). A new system is one MocapSource class
+// plus a line in source_factory.cpp.
+std::unique_ptr<MocapBackend> make_backend(MocapConfig config, dds::Participant& participant,
+                                           dds::HealthPublisher& health, uint32_t vehicle,
                                            uint64_t period_ns);
 
 }  // namespace pf::mocap

@@ -1,21 +1,28 @@
 // pf-mocap: the motion-capture bridge. Publishes each rigid body's pose and velocity estimate.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <optional>
 
 #include "control/pbc_config.hpp"
 #include "dds/app.hpp"
-#include "support/close_guard.hpp"
 #include "mocap/backend_factory.hpp"
 #include "mocap/dds_pose_sink.hpp"
 #include "sim/loop_timing.hpp"
+#include "support/close_guard.hpp"
 
 int main(int argc, char** argv) {
   pf::dds::CommonOptions common;
   CLI::App app{
-      "pf-mocap: motion-capture bridge. Backends: sim (measurement model over the plant's truth:\n"
-      "rate, latency, the paper's noise, dropouts; 'none'/'ideal' = exact truth incl. velocity).\n"
-      "  reads:  pf/sim/truth and pf/lockstep/clock (sim backend)\n"
+      "pf-mocap: motion-capture bridge. Config 'type:' chooses the system:\n"
+      "  sim    measurement model over the plant's truth (rate, latency, the paper's noise, dropouts;\n"
+      "         'none'/'ideal' = exact truth incl. velocity); lockstep or realtime\n"
+      "  mock   fixed rigid bodies at a fixed rate (realtime)\n"
+      "  natnet OptiTrack Motive over NatNet 3.0-4.1, unicast (realtime)\n"
+      "  vrpn   a VRPN tracker server, e.g. Motive, Vicon Tracker, Qualisys (realtime)\n"
+      "Real systems: 'bodies:' maps rigid-body names to vehicle ids, 'axes: y-up|z-up' converts to\n"
+      "ENU, a velocity is estimated where the system gives none (services/mocap/mocap.yaml).\n"
+      "  reads:  pf/sim/truth and pf/lockstep/clock (sim), the mocap system's network stream\n"
       "  writes: pf/mocap/pose (MocapPose), pf/lockstep/ack (lockstep), pf/health",
       "pf-mocap"};
   pf::dds::add_common_options(app, common);
@@ -25,11 +32,13 @@ int main(int argc, char** argv) {
   app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
   app.add_option("--profile", profile, "Controller profile whose position rate is the default mocap rate");
   app.add_option("--rate", rate, "Mocap frame rate [Hz]");
-  app.add_option("--noise", noise, "Measurement noise: none | ideal | paper")->check(CLI::IsMember({"none", "ideal", "paper"}));
+  app.add_option("--noise", noise, "Measurement noise: none | ideal | paper")
+      ->check(CLI::IsMember({"none", "ideal", "paper"}));
   app.add_option("--seed", seed, "Noise seed");
-  app.add_option("--fault", fault,
-                 "Lockstep fault injection (sim backend) from simulated time SECONDS: stop@S (no more poses), "
-                 "freeze@S (the same pose with new stamps), untracked@S (tracking_valid false)");
+  app.add_option(
+      "--fault", fault,
+      "Lockstep fault injection (sim backend) from simulated time SECONDS: stop@S (no more poses), "
+      "freeze@S (the same pose with new stamps), untracked@S (tracking_valid false)");
   CLI11_PARSE(app, argc, argv);
 
   return pf::dds::guarded_main("pf-mocap", [&] {
@@ -41,7 +50,8 @@ int main(int argc, char** argv) {
     if (seed) config.sim.seed = *seed;
     if (rate) config.rate_hz = *rate;
     if (!fault.empty()) config.fault = fault;
-    const double hz = config.rate_hz > 0 ? config.rate_hz : pf::control::load_profile(config.profile).position_rate_hz;
+    const double hz =
+        config.rate_hz > 0 ? config.rate_hz : pf::control::load_profile(config.profile).position_rate_hz;
     const auto period = pf::sim::LoopTiming::from_rates(hz, hz).attitude_period_ns;
 
     pf::dds::Participant participant(common.domain, "pf-mocap");
@@ -49,10 +59,15 @@ int main(int argc, char** argv) {
     pf::mocap::DdsPoseSink sink(participant, config.clock == pf::service::ClockMode::Realtime
                                                  ? pf::dds::QosSet::Realtime
                                                  : pf::dds::QosSet::Lockstep);
-    auto backend = pf::mocap::make_backend(config, participant, common.vehicle, period);
+    auto backend = pf::mocap::make_backend(config, participant, health, common.vehicle, period);
     pf::service::CloseParticipantFirst close_first(participant);
-    spdlog::info("backend {} at {} Hz, noise {}, clock {}", backend->name(), hz, config.sim.noise,
-                 pf::service::to_string(config.clock));
+    if (config.type == "sim") {
+      spdlog::info("type sim at {} Hz, noise {}, clock {}", hz, config.sim.noise,
+                   pf::service::to_string(config.clock));
+    } else {
+      spdlog::info("type {}, axes {}, {} bodies", backend->name(), config.axes,
+                   config.bodies.empty() ? 1 : config.bodies.size());
+    }
     health.set(pf::msg::HEALTH_READY, std::string("backend ") + backend->name());
     const int rc = backend->run(sink);
     health.set(pf::msg::HEALTH_STOPPING, "stopped");

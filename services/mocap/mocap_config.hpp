@@ -1,6 +1,9 @@
 #pragma once
 #include <string>
+#include <vector>
 
+#include "mocap_source/frame.hpp"
+#include "mocap_source/frame_processor.hpp"
 #include "support/clock_mode.hpp"
 
 namespace pf::mocap {
@@ -12,15 +15,47 @@ struct SimBackendConfig {
   double dropout_probability = 0.0;  // a frame is lost with this probability (seeded)
 };
 
+struct MockConfig {
+  double rate_hz = 100.0;
+  std::vector<mocap_source::RigidBody> bodies;  // fixed poses, system axes
+};
+
+struct NatNetConfig {
+  std::string server = "127.0.0.1";  // Motive's address
+  int command_port = 1510;
+  std::string local_address = "127.0.0.1";  // the interface to talk from
+  int data_port = 0;                        // 0: frames on the command socket (unicast)
+  double keepalive_period_s = 1.0;
+};
+
+struct VrpnConfig {
+  std::string host = "127.0.0.1";
+  int port = 3883;
+};
+
 struct MocapConfig {
-  std::string backend = "sim";
+  // sim: the measurement model over the plant's truth (lockstep or realtime). mock, natnet, vrpn:
+  // a motion-capture system (realtime only).
+  std::string type = "sim";
   service::ClockMode clock = service::ClockMode::Lockstep;
   std::string profile = "lab";  // the mocap rate defaults to this profile's position-loop rate
   double rate_hz = 0.0;         // 0: the profile's position rate
   SimBackendConfig sim;
   std::string fault;  // --fault stop|freeze|untracked@SECONDS (lockstep tests; sim backend)
+  // Systems other than sim:
+  std::vector<mocap_source::BodyBinding> bodies;  // empty: one body named "vehicle<ID>" for --vehicle
+  std::string axes = "z-up";                      // z-up | y-up (Motive's default)
+  double velocity_cutoff_hz = 20.0;
+  double stale_after_s = 0.1;  // a mapped body missing from the frames this long: published untracked
+  double reconnect_period_s = 1.0;
+  MockConfig mock;
+  NatNetConfig natnet;
+  VrpnConfig vrpn;
 };
 
+// Refuses unknown keys and bad values with the file and key path ("type" also reads as the older
+// "backend").
 MocapConfig load_mocap_config(const std::string& path);
+MocapConfig parse_mocap_config(const std::string& yaml_text, const std::string& label);
 
 }  // namespace pf::mocap
