@@ -11,7 +11,8 @@ DdsPoseSink::DdsPoseSink(dds::Participant& participant, dds::QosSet qos)
 
 void DdsPoseSink::publish(const MocapSample& s) {
   if (!s.position.allFinite() || !s.orientation.coeffs().allFinite() || !s.velocity.allFinite()) {
-    if (rejected_++ % 100 == 0) spdlog::warn("dropped a non-finite pose (frame {}), {} so far", s.frame_number, rejected_.load());
+    if (rejected_++ % 100 == 0)
+      spdlog::warn("dropped a non-finite pose (frame {}), {} so far", s.frame_number, rejected_.load());
     return;
   }
   pf::msg::MocapPose m;

@@ -12,17 +12,20 @@ namespace {
 constexpr uint64_t kDropoutStream = 3;
 }
 
-SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config, uint32_t vehicle, uint64_t period_ns)
+SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config, uint32_t vehicle,
+                       uint64_t period_ns)
     : config_(config),
       vehicle_(vehicle),
       period_ns_(period_ns),
       model_(sim::noise_by_name(config.sim.noise), config.sim.seed),
       dropout_rng_(sim::stream_seed(config.sim.seed, kDropoutStream)),
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
-                                          {"stop", "freeze", "untracked"})) {
-  const auto qos = config_.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep;
+                                           {"stop", "freeze", "untracked"})) {
+  const auto qos =
+      config_.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep;
   truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
-      dds::kSimTruth, [this](const pf::msg::SimTruth& t) {
+      dds::kSimTruth,
+      [this](const pf::msg::SimTruth& t) {
         if (t.vehicle_id() == vehicle_) events_.push(t);
       },
       qos);
@@ -45,7 +48,8 @@ void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
   history_.push_back(truth);
   // Report the truth sampled latency_s ago; a fresh run has nothing that old yet.
   const uint64_t latency_ns = static_cast<uint64_t>(std::llround(config_.sim.latency_s * 1e9));
-  while (!history_.empty() && history_.front().stamp_ns() + latency_ns < truth.stamp_ns()) history_.pop_front();
+  while (!history_.empty() && history_.front().stamp_ns() + latency_ns < truth.stamp_ns())
+    history_.pop_front();
   if (history_.empty() || history_.front().stamp_ns() + latency_ns != truth.stamp_ns()) return;
   const pf::msg::SimTruth& measured = history_.front();
   if (measured.stamp_ns() % period_ns_ != 0) return;  // not a mocap frame time
@@ -67,7 +71,8 @@ void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
   out.orientation = m.orientation;
   out.velocity = m.velocity;
   if (fault_.active(out.stamp_ns)) {
-    if (!fault_logged_) spdlog::warn("fault injected: poses {} from t = {:.3f} s", fault_.kind, out.stamp_ns * 1e-9);
+    if (!fault_logged_)
+      spdlog::warn("fault injected: poses {} from t = {:.3f} s", fault_.kind, out.stamp_ns * 1e-9);
     fault_logged_ = true;
     if (fault_.is("stop")) return;
     if (fault_.is("untracked")) out.tracking_valid = false;

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "mocap/natnet_source.hpp"
+#include "mocap/vrpn_source.hpp"
 #include "mocap_source/mock_source.hpp"
 
 namespace pf::mocap {
@@ -19,6 +21,12 @@ std::unique_ptr<mocap_source::MocapSource> make_source(const MocapConfig& config
       }
     }
     return std::make_unique<mocap_source::MockSource>(bodies, config.mock.rate_hz);
+  }
+  if (config.type == "natnet") return std::make_unique<NatNetSource>(config.natnet);
+  if (config.type == "vrpn") {
+    std::vector<std::string> trackers;
+    for (const auto& b : config.bodies) trackers.push_back(b.name);
+    return std::make_unique<VrpnSource>(config.vrpn, trackers, config.reconnect_period_s);
   }
   throw std::invalid_argument("unknown mocap type '" + config.type +
                               "' (available: sim, mock, natnet, vrpn)");

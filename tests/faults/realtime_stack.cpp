@@ -175,8 +175,11 @@ std::vector<std::string> RealtimeStack::argv(Service s, int start) {
       if (!options_.controller_config.empty()) a.insert(a.end(), {"--config", options_.controller_config});
       return a;
     }
-    case Service::Mocap:
-      return {exe("pf-mocap"), "--clock", "realtime", "--profile", "lab", "--domain", domain};
+    case Service::Mocap: {
+      std::vector<std::string> a = {exe("pf-mocap"), "--clock", "realtime", "--profile", "lab", "--domain", domain};
+      if (!options_.mocap_config.empty()) a.insert(a.end(), {"--config", options_.mocap_config});
+      return a;
+    }
     case Service::Setpoint: {
       std::vector<std::string> a = {exe("pf-setpoint"), "--clock",  "realtime", "--mission",
                                     options_.mission,   "--domain", domain};

@@ -83,6 +83,7 @@ struct StackOptions {
   std::vector<Service> services{kServices.begin(), kServices.end()};
   std::vector<std::string> joystick_args;  // pf-joystick: e.g. --device FIFO --config FILE
   std::string setpoint_config;             // --config for pf-setpoint; empty: its defaults
+  std::string mocap_config;                // --config for pf-mocap; empty: its defaults (type sim)
 };
 
 // The realtime stack: pf-plant --clock realtime, pf-controller --profile lab, pf-mocap, pf-setpoint
