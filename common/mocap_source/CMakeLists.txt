@@ -4,6 +4,7 @@ target_include_directories(pf_mocap_frame PUBLIC ${PROJECT_SOURCE_DIR}/common)
 target_link_libraries(pf_mocap_frame PUBLIC Eigen3::Eigen PRIVATE pf_warnings)
 
 add_subdirectory(natnet)
+add_subdirectory(vrpn)
 
 # The source interface, axes presets, velocity estimate and frame processing pf-mocap applies to any
 # system, and the mock source. No DDS, no sockets.

@@ -191,6 +191,11 @@ int main(int argc, char** argv) {
                  "tracking-lost, frame-jump, duplicate; vrpn: truncated, bad-length, nan, unknown-type");
   app.add_option("--stop-after", stop_after_s,
                  "Stop serving frames this many seconds after the first truth (0: never)");
+  bool synthetic = false;
+  app.add_flag(
+      "--synthetic", synthetic,
+      "Serve the bodies on circles (radius 1 m, 0.5 Hz, one phase each) instead of the truth: benchmarks "
+      "and demos without a plant");
   CLI11_PARSE(app, argc, argv);
 
   return pf::dds::guarded_main("pf-mocap-emulator", [&] {
@@ -252,7 +257,21 @@ int main(int argc, char** argv) {
       next += period;
       if (std::chrono::steady_clock::now() - next > period) next = std::chrono::steady_clock::now() + period;
       std::vector<RigidBody> frame;
-      {
+      if (synthetic) {
+        static const auto t0 = std::chrono::steady_clock::now();
+        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        for (std::size_t i = 0; i < bodies.size(); ++i) {
+          RigidBody rb;
+          rb.name = bodies[i].name;
+          rb.id = static_cast<int32_t>(i + 1);
+          const double phase =
+              M_PI * t + 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(bodies.size());
+          rb.position = world_to_system * Eigen::Vector3d(std::cos(phase), std::sin(phase), 1.0);
+          rb.orientation = Eigen::Quaterniond(world_to_system) *
+                           Eigen::Quaterniond(Eigen::AngleAxisd(phase, Eigen::Vector3d::UnitZ()));
+          frame.push_back(rb);
+        }
+      } else {
         std::lock_guard lock(mutex);
         for (std::size_t i = 0; i < bodies.size(); ++i) {
           auto it = truth.find(bodies[i].vehicle);
