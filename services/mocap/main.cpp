@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       "  sim    measurement model over the plant's truth (rate, latency, the paper's noise, dropouts;\n"
       "         'none'/'ideal' = exact truth incl. velocity); lockstep or realtime\n"
       "  mock   fixed rigid bodies at a fixed rate (realtime)\n"
+      "  replay the poses of an MCAP recording, paced by their log times (realtime)\n"
       "  natnet OptiTrack Motive over NatNet 3.0-4.1, unicast (realtime)\n"
       "  vrpn   a VRPN tracker server, e.g. Motive, Vicon Tracker, Qualisys (realtime)\n"
       "Real systems: 'bodies:' maps rigid-body names to vehicle ids, 'axes: y-up|z-up' converts to\n"

@@ -24,3 +24,4 @@ natnet:
 vrpn:
   host: 127.0.0.1      # trackers are the body names: NAME@host
   port: 3883
+replay: {file: '', rate: 1.0}  # type replay: an MCAP recording's pf/mocap/pose, paced as recorded

@@ -18,11 +18,11 @@ MocapConfig read(const config::Node& root) {
   MocapConfig c;
   root.require_keys_within({"type", "backend", "clock", "profile", "rate_hz", "sim", "bodies", "axes",
                             "velocity_cutoff_hz", "stale_after_s", "reconnect_period_s", "mock", "natnet",
-                            "vrpn"});
+                            "vrpn", "replay"});
   if (root.has("type") && root.has("backend"))
     root.fail_key("backend", "give 'type' or its old name 'backend', not both");
   const char* type_key = root.has("backend") ? "backend" : "type";
-  root.read_choice(type_key, c.type, {"sim", "mock", "natnet", "vrpn"});
+  root.read_choice(type_key, c.type, {"sim", "mock", "natnet", "vrpn", "replay"});
   std::string clock = service::to_string(c.clock);
   root.read_choice("clock", clock, {"lockstep", "realtime"});
   c.clock = service::parse_clock_mode(clock);
@@ -95,6 +95,14 @@ MocapConfig read(const config::Node& root) {
     read_port(v, "port", c.vrpn.port);
     if (c.vrpn.port == 0) v.fail_key("port", "port 0 cannot be a server's port");
   }
+  if (root.has("replay")) {
+    const auto r = root.child("replay");
+    r.require_keys_within({"file", "rate"});
+    r.read("file", c.replay.file);
+    r.read("rate", c.replay.rate, {0.0, 100.0, true});
+  }
+  if (c.type == "replay" && c.replay.file.empty())
+    root.fail_key("replay", "type replay needs replay.file (an MCAP recording)");
   return c;
 }
 }  // namespace

@@ -33,6 +33,11 @@ struct VrpnConfig {
   int port = 3883;
 };
 
+struct ReplayConfig {
+  std::string file;   // an MCAP recording with pf/mocap/pose
+  double rate = 1.0;  // playback speed
+};
+
 struct MocapConfig {
   // sim: the measurement model over the plant's truth (lockstep or realtime). mock, natnet, vrpn:
   // a motion-capture system (realtime only).
@@ -51,6 +56,7 @@ struct MocapConfig {
   MockConfig mock;
   NatNetConfig natnet;
   VrpnConfig vrpn;
+  ReplayConfig replay;
 };
 
 // Refuses unknown keys and bad values with the file and key path ("type" also reads as the older

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "mocap/natnet_source.hpp"
+#include "mocap/replay_source.hpp"
 #include "mocap/vrpn_source.hpp"
 #include "mocap_source/mock_source.hpp"
 
@@ -22,6 +23,7 @@ std::unique_ptr<mocap_source::MocapSource> make_source(const MocapConfig& config
     }
     return std::make_unique<mocap_source::MockSource>(bodies, config.mock.rate_hz);
   }
+  if (config.type == "replay") return std::make_unique<ReplaySource>(config.replay.file, config.replay.rate);
   if (config.type == "natnet") return std::make_unique<NatNetSource>(config.natnet);
   if (config.type == "vrpn") {
     std::vector<std::string> trackers;
@@ -29,7 +31,7 @@ std::unique_ptr<mocap_source::MocapSource> make_source(const MocapConfig& config
     return std::make_unique<VrpnSource>(config.vrpn, trackers, config.reconnect_period_s);
   }
   throw std::invalid_argument("unknown mocap type '" + config.type +
-                              "' (available: sim, mock, natnet, vrpn)");
+                              "' (available: sim, mock, replay, natnet, vrpn)");
 }
 
 }  // namespace pf::mocap

@@ -14,7 +14,7 @@ gtest_discover_tests(pf_vrpn_tests PROPERTIES LABELS unit)
 # Realtime flights through the emulated protocols (DDS domains 207..213, TCP/UDP ports 20207..20213
 # on 127.0.0.1).
 add_executable(pf_mocap_flight_tests emulator_flight_test.cpp)
-target_link_libraries(pf_mocap_flight_tests PRIVATE pf_realtime_stack pf_flight_log pf_test_files GTest::gtest_main
+target_link_libraries(pf_mocap_flight_tests PRIVATE pf_mocap_shell pf_realtime_stack pf_flight_log pf_test_files GTest::gtest_main
                       pf_warnings)
 add_dependencies(pf_mocap_flight_tests pf-plant pf-mocap pf-mocap-emulator pf-setpoint pf-controller pf-logger
                  pf-vehicle-ctl)

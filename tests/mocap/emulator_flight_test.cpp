@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "mocap/replay_source.hpp"
 #include "realtime_stack.hpp"
 #include "test_files.hpp"
 #include "tools/flight_report/csv_table.hpp"
@@ -144,6 +145,25 @@ void hover_then_silence(const Protocol& p, int domain) {
   for (std::size_t i = 0; i < status.rows(); ++i) recorded |= status.integer(i, status.column("mode")) == 2;
   EXPECT_TRUE(recorded);
   (void)at_failsafe;
+
+  // `type: replay` serves this flight's poses again, in order, paced as recorded (here 20x).
+  pf::mocap::ReplaySource replay(flight.dir() / "recording-1.mcap", 20.0);
+  EXPECT_EQ(replay.announced_bodies(), std::vector<std::string>{"vehicle1"});
+  ASSERT_TRUE(replay.open(nullptr));
+  const auto poses = flight.table("pf_mocap_pose.csv");
+  std::size_t served = 0;
+  const auto start = Clock::now();
+  while (auto f = replay.next(std::chrono::milliseconds(200))) {
+    ASSERT_EQ(f->bodies.size(), 1u);
+    if (served < poses.rows()) {
+      EXPECT_EQ(f->bodies[0].position.x(), poses.number(served, poses.column("position_x"))) << served;
+    }
+    ++served;
+  }
+  EXPECT_EQ(served, poses.rows());
+  const double took = std::chrono::duration<double>(Clock::now() - start).count();
+  std::cout << "replay of " << served << " poses at 20x took " << took << " s\n";
+  EXPECT_GT(took, 0.5);  // paced: the flight lasted over 15 s
 }
 
 TEST(ProtocolFlight, NatNetYUpHoverThenEmulatorSilenceEngagesTheFailsafe) {

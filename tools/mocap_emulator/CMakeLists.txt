@@ -10,5 +10,5 @@ target_link_libraries(pf_vrpn_emulator PUBLIC pf_mocap_frame PRIVATE pf_warnings
 
 # pf-mocap-emulator natnet|vrpn: either server fed with the simulated truth over DDS.
 add_executable(pf-mocap-emulator main.cpp)
-target_link_libraries(pf-mocap-emulator PRIVATE pf_natnet_emulator pf_vrpn_emulator pf_mocap_source pf_app CLI11::CLI11
+target_link_libraries(pf-mocap-emulator PRIVATE pf_natnet_emulator pf_vrpn_emulator pf_mocap_replay pf_app CLI11::CLI11
                       pf_warnings)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "dds/app.hpp"
+#include "mocap/replay_source.hpp"
 #include "mocap_emulator/natnet_server.hpp"
 #include "mocap_emulator/vrpn_server.hpp"
 #include "mocap_source/axes.hpp"
@@ -191,6 +192,12 @@ int main(int argc, char** argv) {
                  "tracking-lost, frame-jump, duplicate; vrpn: truncated, bad-length, nan, unknown-type");
   app.add_option("--stop-after", stop_after_s,
                  "Stop serving frames this many seconds after the first truth (0: never)");
+  std::string recording;
+  app.add_option(
+         "--recording", recording,
+         "Serve the pf/mocap/pose of an MCAP recording (vehicle<ID> bodies, paced as recorded) instead "
+         "of the live truth")
+      ->check(CLI::ExistingFile);
   bool synthetic = false;
   app.add_flag(
       "--synthetic", synthetic,
@@ -208,6 +215,13 @@ int main(int argc, char** argv) {
     const auto up = pf::mocap_source::parse_up_axis(axes);
     const Eigen::Matrix3d world_to_system = pf::mocap_source::system_to_world(up).transpose();
 
+    // A recording replaces the truth; the recorded poses keep their own pace, the frames go out at
+    // --rate with the newest one due.
+    std::unique_ptr<pf::mocap::ReplaySource> replay;
+    if (!recording.empty()) {
+      replay = std::make_unique<pf::mocap::ReplaySource>(recording, 1.0);
+      replay->open(nullptr);
+    }
     std::unique_ptr<EmulatedSystem> system;
     if (protocol == "natnet") {
       const auto major = static_cast<uint8_t>(natnet_version[0] - '0'),
@@ -257,7 +271,21 @@ int main(int argc, char** argv) {
       next += period;
       if (std::chrono::steady_clock::now() - next > period) next = std::chrono::steady_clock::now() + period;
       std::vector<RigidBody> frame;
-      if (synthetic) {
+      if (replay) {
+        auto recorded = replay->next(std::chrono::milliseconds(0));
+        if (!recorded) continue;
+        for (auto& rb : recorded->bodies) {
+          for (std::size_t i = 0; i < bodies.size(); ++i) {
+            if (rb.name != "vehicle" + std::to_string(bodies[i].vehicle)) continue;
+            RigidBody out = rb;
+            out.name = bodies[i].name;
+            out.id = static_cast<int32_t>(i + 1);
+            out.position = world_to_system * rb.position;
+            out.orientation = Eigen::Quaterniond(world_to_system) * rb.orientation;
+            frame.push_back(out);
+          }
+        }
+      } else if (synthetic) {
         static const auto t0 = std::chrono::steady_clock::now();
         const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         for (std::size_t i = 0; i < bodies.size(); ++i) {
