@@ -14,10 +14,10 @@ struct RigidBody {
   std::string name;     // as the system names it (NatNet: from the model definition; VRPN: tracker name)
   int32_t id = -1;      // the system's id where it has one (NatNet streaming id; VRPN sensor), else -1
   bool tracked = true;  // false: the system says it lost the body (pose fields then meaningless)
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();                 // [m], system axes
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   // body -> system frame
-  std::optional<Eigen::Vector3d> velocity;                           // [m/s] if the system gives one
-  double mean_error_m = 0.0;                                         // marker residual where known
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // [m], system axes
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body -> system frame
+  std::optional<Eigen::Vector3d> velocity;                          // [m/s] if the system gives one
+  double mean_error_m = 0.0;                                        // marker residual where known
 };
 
 struct Frame {
@@ -25,8 +25,8 @@ struct Frame {
   // When the cameras saw it, on the receiving host's CLOCK_REALTIME [ns], if the system lets us
   // tell (NatNet: receive time minus the frame's own latency); else the receive time.
   uint64_t capture_ns = 0;
-  uint64_t received_ns = 0;              // CLOCK_REALTIME when the packet arrived [ns]
-  std::optional<double> latency_s;       // system latency (capture -> transmit) if known
+  uint64_t received_ns = 0;         // CLOCK_REALTIME when the packet arrived [ns]
+  std::optional<double> latency_s;  // system latency (capture -> transmit) if known
   std::vector<RigidBody> bodies;
 };
 

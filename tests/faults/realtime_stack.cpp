@@ -176,7 +176,8 @@ std::vector<std::string> RealtimeStack::argv(Service s, int start) {
       return a;
     }
     case Service::Mocap: {
-      std::vector<std::string> a = {exe("pf-mocap"), "--clock", "realtime", "--profile", "lab", "--domain", domain};
+      std::vector<std::string> a = {exe("pf-mocap"), "--clock",  "realtime", "--profile",
+                                    "lab",           "--domain", domain};
       if (!options_.mocap_config.empty()) a.insert(a.end(), {"--config", options_.mocap_config});
       return a;
     }
