@@ -1,5 +1,7 @@
 #include "mocap_source/frame.hpp"
 
+#include <ctime>
+
 namespace pf::mocap_source {
 
 const char* to_string(ParseError e) {
@@ -20,6 +22,12 @@ const char* to_string(ParseError e) {
       return "bad version";
   }
   return "?";
+}
+
+uint64_t realtime_now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<uint64_t>(ts.tv_nsec);
 }
 
 }  // namespace pf::mocap_source

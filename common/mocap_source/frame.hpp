@@ -42,4 +42,7 @@ enum class ParseError {
 };
 const char* to_string(ParseError e);
 
+// CLOCK_REALTIME now [ns]: the clock of received_ns and capture_ns.
+uint64_t realtime_now_ns();
+
 }  // namespace pf::mocap_source

@@ -5,14 +5,6 @@
 #include <thread>
 
 namespace pf::mocap_source {
-namespace {
-uint64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<uint64_t>(ts.tv_nsec);
-}
-}  // namespace
-
 MockSource::MockSource(std::vector<RigidBody> bodies, double rate_hz) : bodies_(std::move(bodies)) {
   if (!(rate_hz > 0.0 && rate_hz <= 10000.0))
     throw std::invalid_argument("mock: rate_hz must be in (0, 10000]");
@@ -41,7 +33,7 @@ std::optional<Frame> MockSource::next(std::chrono::milliseconds timeout) {
   if (std::chrono::steady_clock::now() - next_ > period_) next_ = std::chrono::steady_clock::now() + period_;
   Frame f;
   f.frame_number = ++frame_;
-  f.received_ns = f.capture_ns = realtime_ns();
+  f.received_ns = f.capture_ns = realtime_now_ns();
   f.bodies = bodies_;
   return f;
 }

@@ -12,17 +12,6 @@ namespace {
 double yaw_of(const std::array<double, 4>& q) {  // (w, x, y, z), body -> world
   return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
 }
-uint8_t control_code(Action a) {
-  switch (a) {
-    case Action::Arm:
-      return pf::msg::CONTROL_ARM;
-    case Action::Disarm:
-      return pf::msg::CONTROL_DISARM;
-    case Action::Kill:
-      return pf::msg::CONTROL_KILL;
-  }
-  return pf::msg::CONTROL_KILL;
-}
 }  // namespace
 
 JoystickNode::JoystickNode(dds::Participant& participant, uint32_t vehicle, InputDevice& device,
@@ -62,13 +51,13 @@ void JoystickNode::send(Action action) {
   c.vehicle_id(vehicle_);
   c.stamp_ns(service::wall_clock_ns());
   c.seq(++controls_sent_);
-  c.action(control_code(action));
+  c.action(static_cast<uint8_t>(action));  // ControlAction values are CONTROL_*
   c.sender("pf-joystick");
   const bool ok = control_writer_.write(c);
   if (ok) {
-    spdlog::info("{} sent", to_string(action));
+    spdlog::info("{} sent", vehicle::to_string(action));
   } else {
-    spdlog::error("{} could not be sent (DDS refused the sample)", to_string(action));
+    spdlog::error("{} could not be sent (DDS refused the sample)", vehicle::to_string(action));
   }
 }
 

@@ -15,18 +15,6 @@ std::string where(const Eigen::Vector3d& p) {
 
 const char* to_string(Owner owner) { return owner == Owner::Joystick ? "joystick" : "mission"; }
 
-const char* to_string(Action action) {
-  switch (action) {
-    case Action::Arm:
-      return "ARM";
-    case Action::Disarm:
-      return "DISARM";
-    case Action::Kill:
-      return "KILL";
-  }
-  return "?";
-}
-
 JoystickPilot::JoystickPilot(GamepadMapping mapping, PilotConfig config)
     : mapping_(std::move(mapping)),
       config_(config),

@@ -12,13 +12,14 @@
 #include "joystick/rising_edge.hpp"
 #include "joystick/setpoint_integrator.hpp"
 #include "joystick/stick_shaping.hpp"
+#include "vehicle/vehicle.hpp"
 
 namespace pf::joystick {
 
 enum class Owner { Joystick, Mission };
-enum class Action { Arm, Disarm, Kill };
+// The vehicle interface's own arming actions (values = IDL CONTROL_*, names via vehicle::to_string).
+using Action = vehicle::ControlAction;
 const char* to_string(Owner owner);
-const char* to_string(Action action);
 
 struct PilotConfig {
   StickLimits limits;

@@ -13,14 +13,6 @@
 #include "passiflightPubSubTypes.h"
 
 namespace pf::mocap {
-namespace {
-uint64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<uint64_t>(ts.tv_sec) * 1'000'000'000ull + static_cast<uint64_t>(ts.tv_nsec);
-}
-}  // namespace
-
 ReplaySource::ReplaySource(const std::filesystem::path& file, double rate) : rate_(rate) {
   if (!(rate > 0.0)) throw std::invalid_argument("replay: rate must be positive");
   pf::mcap::Reader reader;
@@ -81,7 +73,7 @@ std::optional<mocap_source::Frame> ReplaySource::next(std::chrono::milliseconds 
   }
   std::this_thread::sleep_until(due);
   mocap_source::Frame f = poses_[next_++].frame;
-  f.received_ns = f.capture_ns = realtime_ns();
+  f.received_ns = f.capture_ns = mocap_source::realtime_now_ns();
   ++served_;
   return f;
 }
