@@ -2,6 +2,7 @@
 # so the include root is common/.
 add_library(pf_dds STATIC
   locators.cpp
+  opaque_type.cpp
   spdp_capture.cpp
   participant.cpp
   profiles.cpp

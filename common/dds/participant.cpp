@@ -220,6 +220,27 @@ void Participant::create_reader(const std::string& name, const std::string& prof
     }
 }
 
+Writer<OpaqueSample> Participant::make_opaque_writer(const std::string& topic, const std::string& type_name,
+                                                     std::uint32_t max_body_bytes, const std::string& profile) {
+    auto state = std::make_shared<detail::WriterState>();
+    state->topic = topic;
+    state->writer.store(create_writer(topic, profile,
+                                      fdds::TypeSupport(new OpaqueType(type_name, max_body_bytes)), state.get()));
+    keep(state);
+    return Writer<OpaqueSample>(std::move(state));
+}
+
+Reader<OpaqueSample> Participant::make_opaque_reader(const std::string& topic, const std::string& type_name,
+                                                     std::uint32_t max_body_bytes, const std::string& profile,
+                                                     std::function<void(const OpaqueSample&)> on_sample) {
+    auto state = std::make_shared<detail::ReaderState<OpaqueSample>>();
+    state->topic = topic;
+    state->on_sample = std::move(on_sample);
+    create_reader(topic, profile, fdds::TypeSupport(new OpaqueType(type_name, max_body_bytes)), state.get());
+    keep(state);
+    return Reader<OpaqueSample>(std::move(state));
+}
+
 void Participant::keep(std::shared_ptr<detail::EndpointState> state) {
     std::lock_guard<std::mutex> lock(mutex_);
     endpoints_.push_back(std::move(state));

@@ -24,6 +24,7 @@
 
 #include "dds/error.hpp"
 #include "dds/match_counter.hpp"
+#include "dds/opaque_type.hpp"
 #include "dds/profiles.hpp"
 #include "dds/stop_signal.hpp"
 
@@ -226,6 +227,25 @@ public:
         keep(state);
         return Reader<typename PubSubType::type>(std::move(state));
     }
+
+    // Endpoints on another system's topics (PX4's px4_msgs): the QoS profile is named explicitly,
+    // because those topic names carry a vehicle namespace and cannot each have a profile.
+    template <class PubSubType>
+    Writer<typename PubSubType::type> make_writer_with_profile(const std::string& topic,
+                                                               const std::string& profile) {
+        auto state = std::make_shared<detail::WriterState>();
+        state->topic = topic;
+        state->writer.store(create_writer(topic, profile, eprosima::fastdds::dds::TypeSupport(new PubSubType()),
+                                          state.get()));
+        keep(state);
+        return Writer<typename PubSubType::type>(std::move(state));
+    }
+    // Samples as bytes under `type_name` (OpaqueType): written as given, read as received.
+    Writer<OpaqueSample> make_opaque_writer(const std::string& topic, const std::string& type_name,
+                                            std::uint32_t max_body_bytes, const std::string& profile);
+    Reader<OpaqueSample> make_opaque_reader(const std::string& topic, const std::string& type_name,
+                                            std::uint32_t max_body_bytes, const std::string& profile,
+                                            std::function<void(const OpaqueSample&)> on_sample);
 
     // The data_reader QoS of `topic`'s profile as text, for recordings: keys "reliability"
     // (RELIABLE|BEST_EFFORT), "durability" (VOLATILE|TRANSIENT_LOCAL|TRANSIENT|PERSISTENT),

@@ -914,4 +914,53 @@
     </qos>
   </data_reader>
 
+  <!-- PX4 over the Micro XRCE-DDS Agent (shared/protocols/BRIDGES.md 1.3). Named by role, not by
+       topic, because PX4's topic names carry the vehicle's namespace. -->
+  <!-- pf-px4-bridge writing rt/fmu/in/*: PX4's readers are best effort, volatile -->
+  <data_writer profile_name="px4:fmu-in">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_writer>
+  <!-- pf-px4-bridge reading rt/fmu/out/*: PX4's writers are best effort, so a reliable reader would never match -->
+  <data_reader profile_name="px4:fmu-out">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+  <!-- pf-px4-emulator as PX4's client writes rt/fmu/out/*: best effort, transient local, keep last -->
+  <data_writer profile_name="px4-fmu:out">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_writer>
+  <!-- pf-px4-emulator as PX4's client reads rt/fmu/in/*: best effort, volatile, depth 2 x uORB queue (1) -->
+  <data_reader profile_name="px4-fmu:in">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>2</depth></historyQos>
+    </topic>
+    <qos>
+      <reliability><kind>BEST_EFFORT</kind></reliability>
+      <durability><kind>VOLATILE</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
 </profiles>

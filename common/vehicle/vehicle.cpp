@@ -125,6 +125,7 @@ bool Vehicle::armable_locked(uint64_t now_ns, std::string* why) const {
   }
   if (!last_seen_ready_)
     return refuse("controller not ready: its inputs (pose, IMU, set-point) are not all fresh");
+  if (std::string backend; !backend_armable(now_ns, &backend)) return refuse(backend);
   if (why) why->clear();
   return true;
 }

@@ -102,6 +102,9 @@ class Vehicle {
   virtual void cut_motors() = 0;
   // Told after every arming change, e.g. for a bridge that must forward it; lock held.
   virtual void on_arming_changed(Arming /*arming*/, const std::string& /*reason*/) {}
+  // The backend's own condition for an ARM (e.g. a bridge: the autopilot is heard and its
+  // pre-flight checks pass), judged after the base's; lock held.
+  virtual bool backend_armable(uint64_t /*now_ns*/, std::string* /*why*/) const { return true; }
 
  private:
   bool armable_locked(uint64_t now_ns, std::string* why) const;

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "support/msg_convert.hpp"
+#include "support/vehicle_status_message.hpp"
 
 namespace pf::plant {
 namespace {
@@ -140,21 +141,7 @@ void PlantNode::publish_status(uint64_t now_ns, bool force) {
   if (!due) return;
   last_status_version_ = s.version;
   last_status_ns_ = now_ns;
-  pf::msg::VehicleStatus m;
-  m.vehicle_id(common_.vehicle);
-  m.stamp_ns(now_ns);
-  m.arming(static_cast<uint8_t>(s.arming));
-  m.motors_on(s.motors_on);
-  m.command_fresh(s.command_fresh);
-  m.armable(s.armable);
-  m.commands_accepted(s.commands_accepted);
-  m.commands_refused(s.commands_refused);
-  m.commands_clamped(s.commands_clamped);
-  m.deadline_misses(s.deadline_misses);
-  m.stale_cuts(s.stale_cuts);
-  m.last_control_sender(s.last_control_sender.substr(0, 64));
-  m.reason(s.reason.substr(0, 160));
-  m.not_armable(s.not_armable.substr(0, 160));
+  const pf::msg::VehicleStatus m = service::to_status_message(s, common_.vehicle, now_ns);
   if (status_writer_.write(m)) ++statuses_published_;
   if (s.arming != last_arming_) {
     last_arming_ = s.arming;

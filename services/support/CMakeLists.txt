@@ -5,6 +5,6 @@ add_library(pf_clock_mode STATIC clock_mode.cpp)
 target_include_directories(pf_clock_mode PUBLIC ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(pf_clock_mode PRIVATE pf_warnings)
 
-add_library(pf_service_support STATIC msg_convert.cpp peer_tracker.cpp fault.cpp)
+add_library(pf_service_support STATIC msg_convert.cpp peer_tracker.cpp fault.cpp vehicle_status_message.cpp)
 target_include_directories(pf_service_support PUBLIC ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(pf_service_support PUBLIC pf_app pf_sim pf_config pf_clock_mode PRIVATE pf_warnings)
