@@ -303,6 +303,12 @@ bool OffboardSupervisor::px4_ready(uint64_t now_ns, std::string* why) const {
     return refuse(fmt::format("PX4 silent: no vehicle_status for {:.2f} s", s_between(status_ns_, now_ns)));
   if (!status_->preflight_checks_pass)
     return refuse("PX4's pre-flight checks fail (pre_flight_checks_pass = false)");
+  // Armed before the heartbeat warmed up, the vehicle would sit armed on the ground while OFFBOARD
+  // is requested, and a controller that expects its thrust to act would see a frozen vehicle.
+  if (heartbeat_on_ && (!heartbeat_started_ || s_between(heartbeat_since_ns_, now_ns) < config_.warmup_s))
+    return refuse(fmt::format("offboard heartbeat warming up ({:.2f} s of {:.2f} s)",
+                              heartbeat_started_ ? s_between(heartbeat_since_ns_, now_ns) : 0.0,
+                              config_.warmup_s));
   if (why) why->clear();
   return true;
 }

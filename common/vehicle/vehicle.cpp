@@ -117,6 +117,8 @@ bool Vehicle::armable_locked(uint64_t now_ns, std::string* why) const {
     return false;
   };
   if (status_.arming == Arming::Killed) return refuse("killed: send DISARM, then ARM");
+  // The backend first: a vehicle that is not there (an autopilot not heard) explains everything after.
+  if (std::string backend; !backend_armable(now_ns, &backend)) return refuse(backend);
   if (!have_seen_) return refuse("no command from the controller yet");
   const double age = age_s(last_seen_stamp_ns_, now_ns);
   if (now_ns > last_seen_stamp_ns_ && now_ns - last_seen_stamp_ns_ > timeout_ns_) {
@@ -125,7 +127,6 @@ bool Vehicle::armable_locked(uint64_t now_ns, std::string* why) const {
   }
   if (!last_seen_ready_)
     return refuse("controller not ready: its inputs (pose, IMU, set-point) are not all fresh");
-  if (std::string backend; !backend_armable(now_ns, &backend)) return refuse(backend);
   if (why) why->clear();
   return true;
 }

@@ -103,7 +103,7 @@ class Vehicle {
   // Told after every arming change, e.g. for a bridge that must forward it; lock held.
   virtual void on_arming_changed(Arming /*arming*/, const std::string& /*reason*/) {}
   // The backend's own condition for an ARM (e.g. a bridge: the autopilot is heard and its
-  // pre-flight checks pass), judged after the base's; lock held.
+  // pre-flight checks pass), judged before the base's own; lock held.
   virtual bool backend_armable(uint64_t /*now_ns*/, std::string* /*why*/) const { return true; }
 
  private:

@@ -67,8 +67,9 @@ Px4BridgeNode::Px4BridgeNode(const BridgeConfig& config, const dds::CommonOption
   command_writer_ = participant_.make_writer_with_profile<msgs::VehicleCommand_PubSubType>(
       topic_in("vehicle_command"), kWriterProfile);
   if (config_.visual_odometry) {
-    visual_odometry_writer_ = participant_.make_writer_with_profile<msgs::VehicleOdometry_PubSubType>(
-        topic_in("vehicle_visual_odometry"), kWriterProfile);
+    visual_odometry_writer_ = participant_.make_opaque_writer(
+        topic_in("vehicle_visual_odometry"), px4::wire_type("VehicleOdometry"),
+        4 * body_bytes("VehicleOdometry") + 64, kWriterProfile);
   }
   // PX4's writers are read as bytes: the size is checked against the release before decoding.
   auto opaque = [this](const std::string& uorb, const std::string& type,
@@ -185,7 +186,8 @@ void Px4BridgeNode::on_pose(const pf::msg::MocapPose& p) {
   m.position_variance(v.position_variance);
   m.orientation_variance(v.orientation_variance);
   m.velocity_variance(v.velocity_variance);
-  if (visual_odometry_writer_.write(m)) visual_odometry_sent_.fetch_add(1);
+  if (visual_odometry_writer_.write(dds::OpaqueSample{px4::encode<msgs::VehicleOdometry_PubSubType>(m)}))
+    visual_odometry_sent_.fetch_add(1);
 }
 
 void Px4BridgeNode::layout_mismatch(const std::string& topic, const std::string& what) {

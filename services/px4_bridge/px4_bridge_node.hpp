@@ -54,7 +54,9 @@ class Px4BridgeNode {
   dds::Writer<px4_msgs::msg::dds_::VehicleThrustSetpoint_> thrust_writer_;
   dds::Writer<px4_msgs::msg::dds_::VehicleTorqueSetpoint_> torque_writer_;
   dds::Writer<px4_msgs::msg::dds_::VehicleCommand_> command_writer_;
-  dds::Writer<px4_msgs::msg::dds_::VehicleOdometry_> visual_odometry_writer_;
+  // Opaque, because the same type name is read from PX4 as bytes (vehicle_odometry): a
+  // participant holds one type support per name.
+  dds::Writer<dds::OpaqueSample> visual_odometry_writer_;
   dds::Reader<dds::OpaqueSample> status_reader_;
   dds::Reader<dds::OpaqueSample> ack_reader_;
   dds::Reader<dds::OpaqueSample> odometry_reader_;

@@ -102,6 +102,17 @@ struct Case {
   int domain;
 };
 
+StackOptions stack_options(const Case& c, const std::filesystem::path& dir) {
+  StackOptions o;
+  o.dir = dir;
+  o.bin_dir = std::filesystem::path(bin(""));
+  o.domain = c.domain;
+  o.mission = c.mission;
+  o.controller_config = controller_config(dir);
+  o.plant_duration_s = kPlantDurationS;
+  return o;
+}
+
 class FaultRun {
  public:
   explicit FaultRun(const Case& c)
@@ -110,8 +121,7 @@ class FaultRun {
         dir_(fresh_dir("rt-" + std::string(name(c.target)) + (c.fault == Fault::Kill ? "-kill-" : "-stop-") +
                        c.mission)),
         observer_(c.domain),
-        stack_({dir_, std::filesystem::path(bin("")), c.domain, c.mission, "", controller_config(dir_),
-                kPlantDurationS}) {}
+        stack_(stack_options(c, dir_)) {}
 
   void run() {
     ASSERT_NO_FATAL_FAILURE(take_off());
@@ -131,7 +141,8 @@ class FaultRun {
         ASSERT_NO_FATAL_FAILURE(expect_flight_unaffected(kLoggerHold));
         break;
       case Service::Plant:
-        FAIL() << "the plant is not a fault target here";
+      case Service::Joystick:
+        FAIL() << "not a fault target here";
     }
     ASSERT_NO_FATAL_FAILURE(rejoin());
     ASSERT_NO_FATAL_FAILURE(stop_and_check_recordings());
@@ -391,6 +402,7 @@ class FaultRun {
         }
         break;
       case Service::Plant:
+      case Service::Joystick:
         break;
     }
     if (case_.target == Service::Setpoint || case_.target == Service::Logger) {

@@ -216,6 +216,14 @@ TEST(OffboardSupervisor, ArmingNeedsPx4HeardAndItsPreflightChecks) {
   r.px4(status(kArmingStateDisarmed, 0, false));
   EXPECT_FALSE(r.sup.px4_ready(r.now, &why));
   EXPECT_NE(why.find("pre-flight"), std::string::npos);
+  r.px4(status(kArmingStateDisarmed, 0, true));
+  EXPECT_FALSE(r.sup.px4_ready(r.now, &why)) << "no heartbeat sent yet";
+  EXPECT_NE(why.find("warming up"), std::string::npos) << why;
+  for (int i = 0; i < 60; ++i) {
+    r.step();
+    r.px4(status(kArmingStateDisarmed, 0, true));
+  }
+  EXPECT_TRUE(r.sup.px4_ready(r.now, &why)) << why;
 }
 
 // The vehicle base's ARM check includes PX4's readiness, after its own (fresh, ready commands).
@@ -228,25 +236,29 @@ TEST(Px4Vehicle, ArmRefusedWithTheReason) {
   const uint64_t now = 5'000 * kMs;
   auto r = vehicle.control(vehicle::ControlAction::Arm, "test", now);
   EXPECT_FALSE(r.accepted);
-  EXPECT_NE(r.reason.find("no command from the controller"), std::string::npos);
+  EXPECT_NE(r.reason.find("no vehicle_status from PX4"), std::string::npos) << r.reason;
+  sup.on_px4_status({kArmingStateDisarmed, 0, false, true}, now);
+  sup.step(now);
+  const uint64_t later = now + 600 * kMs;  // the heartbeat has streamed for warmup_s
+  sup.step(later);
+  sup.on_px4_status({kArmingStateDisarmed, 0, false, true}, later);
+  r = vehicle.control(vehicle::ControlAction::Arm, "test", later);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_NE(r.reason.find("no command from the controller"), std::string::npos) << r.reason;
   vehicle::Command stale;
-  stale.state_stamp_ns = now - 200 * kMs;
+  stale.state_stamp_ns = later - 200 * kMs;
   stale.controller_ready = true;
-  vehicle.submit(stale, now);
-  r = vehicle.control(vehicle::ControlAction::Arm, "test", now);
+  vehicle.submit(stale, later);
+  r = vehicle.control(vehicle::ControlAction::Arm, "test", later);
   EXPECT_FALSE(r.accepted);
   EXPECT_NE(r.reason.find("stale"), std::string::npos) << r.reason;
   vehicle::Command fresh = stale;
-  fresh.state_stamp_ns = now;
-  vehicle.submit(fresh, now);
-  r = vehicle.control(vehicle::ControlAction::Arm, "test", now);
-  EXPECT_FALSE(r.accepted);
-  EXPECT_NE(r.reason.find("no vehicle_status from PX4"), std::string::npos) << r.reason;
-  sup.on_px4_status({kArmingStateDisarmed, 0, false, true}, now);
-  r = vehicle.control(vehicle::ControlAction::Arm, "test", now);
+  fresh.state_stamp_ns = later;
+  vehicle.submit(fresh, later);
+  r = vehicle.control(vehicle::ControlAction::Arm, "test", later);
   EXPECT_TRUE(r.accepted) << r.reason;
   fresh.thrust = 4.0;
-  EXPECT_TRUE(vehicle::accepted(vehicle.submit(fresh, now)));
+  EXPECT_TRUE(vehicle::accepted(vehicle.submit(fresh, later)));
   EXPECT_EQ(applied, 1);
 }
 

@@ -348,7 +348,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> rows;
   for (const FaultKind* kind : chosen) {
     std::filesystem::remove_all(runs / kind->id);
-    StackOptions options{runs / kind->id, own_dir(), domain, "hover", plant_config, controller_config};
+    StackOptions options;
+    options.dir = runs / kind->id;
+    options.bin_dir = own_dir();
+    options.domain = domain;
+    options.mission = "hover";
+    options.plant_config = plant_config;
+    options.controller_config = controller_config;
     int failed = 0;
     double worst_stall = 0.0;
     std::vector<Repetition> reps;
