@@ -98,6 +98,13 @@ void visit_fields(const pf::msg::VehicleStatus& m, V& v) {
     v("last_control_sender", m.last_control_sender());
     v("reason", m.reason());
     v("not_armable", m.not_armable());
+    v("autopilot", m.autopilot());
+    v("autopilot_heard", m.autopilot_heard());
+    v("autopilot_armed", m.autopilot_armed());
+    v("autopilot_mode", m.autopilot_mode());
+    v("autopilot_mode_name", m.autopilot_mode_name());
+    v("autopilot_failsafe", m.autopilot_failsafe());
+    v("bridge_state", m.bridge_state());
 }
 
 template <class V>

@@ -292,6 +292,7 @@ void Px4BridgeNode::send_command(const px4::Px4Command& c, uint64_t now_ns) {
 
 void Px4BridgeNode::handle_events(uint64_t now_ns) {
   for (const auto& e : supervisor_.take_events()) {
+    status_due_ = true;  // PX4's state or the bridge's changed: say so at once
     if (e.warning)
       spdlog::warn("{}", e.text);
     else
@@ -315,7 +316,18 @@ void Px4BridgeNode::publish_status(uint64_t now_ns, bool force) {
   if (!force && s.version == last_status_version_ && now_ns < last_status_ns_ + period_ns) return;
   last_status_version_ = s.version;
   last_status_ns_ = now_ns;
-  status_writer_.write(service::to_status_message(s, common_.vehicle, now_ns));
+  pf::msg::VehicleStatus m = service::to_status_message(s, common_.vehicle, now_ns);
+  m.autopilot("px4 " + release_.name);
+  if (const auto px4 = supervisor_.last_status()) {
+    std::string why;
+    m.autopilot_heard(supervisor_.px4_ready(now_ns, &why) || why.find("silent") == std::string::npos);
+    m.autopilot_armed(px4->arming_state == px4::kArmingStateArmed);
+    m.autopilot_mode(px4->nav_state);
+    m.autopilot_mode_name(px4::nav_state_name(px4->nav_state));
+    m.autopilot_failsafe(px4->failsafe);
+  }
+  m.bridge_state(px4::to_string(supervisor_.phase()));
+  status_writer_.write(m);
 }
 
 int Px4BridgeNode::run() {
@@ -333,7 +345,8 @@ int Px4BridgeNode::run() {
     if (actions.send_heartbeat) send_heartbeat(now_ns);
     for (const auto& c : actions.commands) send_command(c, now_ns);
     handle_events(now_ns);
-    publish_status(now_ns, false);
+    publish_status(now_ns, status_due_);
+    status_due_ = false;
     report_mismatches(now_ns);
     if (dds::StopSignal::wait_for(period)) break;
   }

@@ -85,6 +85,7 @@ class Px4BridgeNode {
   uint64_t stale_cuts_seen_ = 0;
   uint64_t last_status_version_ = UINT64_MAX;
   uint64_t last_status_ns_ = 0;
+  bool status_due_ = false;
   std::string health_detail_;
 };
 

@@ -1,152 +1,16 @@
 // Flights and offboard rules through pf-px4-bridge and pf-px4-emulator (an independent PX4 over
 // DDS), in realtime: asserted on what the stack publishes (the observer), on the emulator's own
 // report (PX4's side of the story: what it received, when, on its own clock) and on the logs.
-// Time windows are generous (a loaded 2-core machine). DDS domains 214..222.
+// Time windows are generous (a loaded 2-core machine). DDS domains 214..220.
+#include "px4_flight.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include <cmath>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fstream>
-#include <iostream>
-#include <nlohmann/json.hpp>
-#include <set>
-#include <thread>
 
-#include "realtime_stack.hpp"
-#include "test_files.hpp"
-#include "tools/flight_report/csv_table.hpp"
-
-namespace pf::test {
+namespace pf::test::px4 {
 namespace {
-
-using namespace rt;
-using nlohmann::json;
-using pf::report::CsvTable;
-
-constexpr double kDurationS = 120.0;
-constexpr const char* kControllerConfig = "failsafe: {pose_timeout_s: 0.3, imu_timeout_s: 0.3}\n";
-
-json read_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return json();
-  try {
-    return json::parse(in);
-  } catch (const json::exception&) {
-    return json();  // caught between the emulator's write and rename: the next read has it
-  }
-}
-
-// The stack without pf-plant: pf-px4-bridge is the vehicle, pf-px4-emulator the drone.
-class Px4Flight {
- public:
-  struct Options {
-    std::string mission = "hover";
-    std::vector<std::string> emulator_args;
-    std::string bridge_yaml;    // pf-px4-bridge --config text; empty: the shipped px4_bridge.yaml
-    std::string emulator_yaml;  // pf-px4-emulator --config text; empty: its defaults
-    bool with_mocap = true;
-    bool with_emulator = true;
-  };
-  Px4Flight(const std::string& name, int domain, Options o)
-      : dir_(fresh_dir("px4-" + name)), observer_(domain), domain_(domain), options_(std::move(o)) {
-    write_file(dir_ / "controller.yaml", kControllerConfig);
-    StackOptions s;
-    s.dir = dir_;
-    s.bin_dir = std::filesystem::path(bin(""));
-    s.domain = domain;
-    s.mission = options_.mission;
-    s.controller_config = (dir_ / "controller.yaml").string();
-    s.services = {Service::Controller, Service::Setpoint, Service::Logger};
-    if (options_.with_mocap) s.services.push_back(Service::Mocap);
-    stack_ = std::make_unique<RealtimeStack>(s);
-    std::string bridge = read_file(source("services/px4_bridge/px4_bridge.yaml"));
-    write_file(dir_ / "bridge.yaml", options_.bridge_yaml.empty() ? bridge : options_.bridge_yaml);
-  }
-  ~Px4Flight() {
-    if (stack_) stack_->stop_all(Seconds(10.0));
-  }
-
-  void start() {
-    if (options_.with_emulator) {
-      std::vector<std::string> args = {
-          bin("pf-px4-emulator"), "--domain",   std::to_string(domain_),   "--report",
-          report_path(),          "--duration", std::to_string(kDurationS)};
-      if (!options_.emulator_yaml.empty()) {
-        write_file(dir_ / "emulator.yaml", options_.emulator_yaml);
-        args.insert(args.end(), {"--config", (dir_ / "emulator.yaml").string()});
-      }
-      args.insert(args.end(), options_.emulator_args.begin(), options_.emulator_args.end());
-      ASSERT_TRUE(emulator_.spawn(args, dir_ / "emulator.log"));
-    }
-    ASSERT_TRUE(bridge_.spawn({bin("pf-px4-bridge"), "--config", (dir_ / "bridge.yaml").string(), "--domain",
-                               std::to_string(domain_)},
-                              dir_ / "bridge.log"));
-    std::string error;
-    ASSERT_TRUE(stack_->start_all(&error)) << error;
-  }
-  void start_and_arm() {
-    ASSERT_NO_FATAL_FAILURE(start());
-    std::string out;
-    ASSERT_EQ(stack_->arm(60.0, &out), 0) << out << "\nbridge log:\n" << bridge_log();
-  }
-  // `killed`: services the test itself killed, whose end is not judged.
-  void stop(const std::set<Service>& killed = {}) {
-    const auto stopped = stack_->stop_all(Seconds(20.0));
-    for (const auto& [service, st] : stopped)
-      if (!killed.count(service)) {
-        EXPECT_TRUE(exited_zero(st)) << name(service) << ": " << describe_status(st);
-      }
-    for (Process* p : {&bridge_, &emulator_}) {
-      if (p->pid() <= 0) continue;
-      p->signal(SIGCONT);  // a test may have stopped it
-      p->signal(SIGTERM);
-      const auto st = p->wait(Seconds(10.0));
-      ASSERT_TRUE(st);
-      EXPECT_TRUE(exited_zero(st)) << p->log() << ": " << describe_status(*st);
-    }
-  }
-
-  std::string report_path() const { return (dir_ / "emulator.json").string(); }
-  json report() const { return read_json(report_path()); }
-  // Waits until the emulator's report satisfies `done`.
-  bool wait_report(const std::function<bool(const json&)>& done, Seconds timeout) {
-    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
-    while (Clock::now() < end) {
-      const json r = report();
-      if (!r.is_null() && done(r)) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return false;
-  }
-  bool wait_log(Process& p, const std::string& text, Seconds timeout) {
-    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
-    while (Clock::now() < end) {
-      if (read_file(p.log()).find(text) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return false;
-  }
-  std::string bridge_log() const { return read_file(dir_ / "bridge.log"); }
-  CsvTable table(const std::string& file) const {
-    return CsvTable::load((dir_ / "logger-1" / file).string());
-  }
-  Observer& observer() { return observer_; }
-  RealtimeStack& stack() { return *stack_; }
-  Process& bridge() { return bridge_; }
-  Process& emulator() { return emulator_; }
-  const std::filesystem::path& dir() const { return dir_; }
-
- private:
-  std::filesystem::path dir_;
-  Observer observer_;
-  int domain_;
-  Options options_;
-  std::unique_ptr<RealtimeStack> stack_;
-  Process emulator_, bridge_;
-};
-
-bool hovering(const Snapshot& s) { return s.truth && s.truth->position()[2] > 0.9; }
 
 // Offboard rules on one flight: no thrust or torque before PX4 reported armed in OFFBOARD, then a
 // hover; the bridge frozen (SIGSTOP) -> PX4 leaves OFFBOARD on its own clock once the heartbeat is
@@ -165,6 +29,15 @@ TEST(Px4Flight, OffboardOnlyWhenPx4ReportsItAndLostHeartbeatEndsIt) {
             << hover.distance_samples << " samples; setpoints applied by PX4 " << r["setpoints"]["applied"]
             << ", ignored (not armed in OFFBOARD) " << r["setpoints"]["ignored_not_offboard_armed"] << "\n";
   EXPECT_LT(hover.max_distance_m, 0.1);
+  // The bridge's vehicle status carries PX4's own view.
+  const auto flying = obs.snapshot().vehicle;
+  ASSERT_TRUE(flying);
+  EXPECT_EQ(flying->autopilot().to_string(), "px4 v1.15");
+  EXPECT_TRUE(flying->autopilot_heard());
+  EXPECT_TRUE(flying->autopilot_armed());
+  EXPECT_EQ(flying->autopilot_mode(), 14);
+  EXPECT_EQ(flying->autopilot_mode_name().to_string(), "OFFBOARD");
+  EXPECT_EQ(flying->bridge_state().to_string(), "offboard");
   EXPECT_GT(r["setpoints"]["applied"].get<uint64_t>(), 1000u);
   EXPECT_EQ(r["setpoints"]["ignored_not_offboard_armed"].get<uint64_t>(), 0u)
       << "the bridge sent setpoints before PX4 reported armed in OFFBOARD";
@@ -186,10 +59,23 @@ TEST(Px4Flight, OffboardOnlyWhenPx4ReportsItAndLostHeartbeatEndsIt) {
   EXPECT_LT(after_stop, 3.0);
   // PX4's failsafe brings it down and disarms; the resumed bridge says why and stays out.
   ASSERT_TRUE(flight.bridge().signal(SIGCONT));
+  EXPECT_TRUE(obs.wait_for(
+      [](const Snapshot& s) {
+        return s.vehicle && s.vehicle->autopilot_mode_name().to_string() == "AUTO_LAND" &&
+               s.vehicle->autopilot_failsafe();
+      },
+      Seconds(10)))
+      << "the vehicle status does not show PX4's failsafe landing";
   ASSERT_TRUE(
       obs.wait_for([](const Snapshot& s) { return s.truth && s.truth->position()[2] < 0.02; }, Seconds(30)))
       << "PX4's failsafe did not land";
-  ASSERT_TRUE(flight.wait_log(flight.bridge(), "PX4 left OFFBOARD", Seconds(10))) << flight.bridge_log();
+  // Which it notices first depends on what the resumed threads run first: PX4's new mode, or the
+  // silence while it was stopped. Either way it says so and stops the setpoints.
+  ASSERT_TRUE(flight.wait_log(flight.bridge(), "setpoints stopped", Seconds(10))) << flight.bridge_log();
+  const std::string resumed = flight.bridge_log();
+  EXPECT_TRUE(resumed.find("PX4 left OFFBOARD") != std::string::npos ||
+              resumed.find("PX4 silent") != std::string::npos)
+      << resumed;
   ASSERT_TRUE(obs.wait_for(
       [](const Snapshot& s) { return s.vehicle && s.vehicle->arming() != pf::msg::ARMING_ARMED; },
       Seconds(10)))
@@ -222,14 +108,19 @@ TEST(Px4Flight, ControllerKilledBridgeStopsSetpointsAndRequestsTheFailsafe) {
       << flight.bridge_log();
   const json r = flight.report();
   json land;
-  for (const auto& c : r["commands"]["log"])
-    if (c["command"] == 21) land = c;
+  for (const auto& c : r["commands"]["log"]) {
+    if (c["command"] != 21) continue;
+    ASSERT_GE(c["time_us"].get<uint64_t>(), killed_us)
+        << "a NAV_LAND before the kill: the hover was not clean\n"
+        << flight.bridge_log();
+    if (land.is_null()) land = c;
+  }
   const double after = (land["time_us"].get<uint64_t>() - static_cast<double>(killed_us)) * 1e-6;
   const uint64_t applied_then = r["setpoints"]["applied"].get<uint64_t>();
   std::cout << "controller killed: NAV_LAND reached PX4 " << after << " s later (result "
             << land["result_name"] << ")\n";
   EXPECT_EQ(land["result"].get<int>(), 0);
-  EXPECT_LT(after, 1.0);  // command timeout 0.05 s + the bridge's 5 ms loop, with room for a loaded machine
+  EXPECT_LT(after, kTestCommandTimeoutS + 0.5);  // the timeout + the bridge's 5 ms loop, with room for load
   std::this_thread::sleep_for(std::chrono::seconds(1));
   EXPECT_EQ(flight.report()["setpoints"]["applied"].get<uint64_t>(), applied_then)
       << "setpoints kept flowing";
@@ -421,159 +312,5 @@ TEST(Px4Flight, BridgeOffersExactlyPx4sNamesTypesAndQos) {
   EXPECT_TRUE(exited_zero(bridge.wait(Seconds(10))));
 }
 
-// A square that starts once the vehicle hovers: hold (0, 0, 1) for 8 s, then a 1 m corner every 4 s.
-constexpr const char* kSquareMission =
-    "name: late-square\nduration_s: 26\nwaypoints:\n  - {t: 0, position: [0, 0, 1]}\n"
-    "  - {t: 8, position: [1, 0, 1]}\n  - {t: 12, position: [1, 1, 1]}\n  - {t: 16, position: [0, 1, 1]}\n"
-    "  - {t: 20, position: [0, 0, 1]}\n";
-
-// Per-axis IAE [m s] of the position error, from the first status with the first corner in force,
-// over 16 s; and the largest tilt of the recorded truth over the same window.
-struct SquareResult {
-  std::array<double, 3> iae{NAN, NAN, NAN};
-  double max_tilt_deg = NAN;
-  uint64_t saturated_steps = 0;  // PX4 flights: steps with a motor clipped (the emulator's report)
-};
-
-SquareResult square_result(const CsvTable& status, const CsvTable& truth) {
-  SquareResult out;
-  const auto c_stamp = status.column("stamp_ns"), c_x = status.column("reference_position_x");
-  const std::array<std::size_t, 3> c_e = {status.column("position_error_x"),
-                                          status.column("position_error_y"),
-                                          status.column("position_error_z")};
-  std::optional<uint64_t> start, previous;
-  std::array<double, 3> iae{0.0, 0.0, 0.0};
-  uint64_t end_ns = 0;
-  for (std::size_t i = 0; i < status.rows(); ++i) {
-    const uint64_t t = status.integer(i, c_stamp);
-    if (!start && status.number(i, c_x) == 1.0) start = t;
-    if (!start) continue;
-    if (t > *start + 16'000'000'000ull) break;
-    if (previous && t > *previous)
-      for (int a = 0; a < 3; ++a)
-        iae[a] += std::abs(status.number(i, c_e[a])) * static_cast<double>(t - *previous) * 1e-9;
-    previous = t;
-    end_ns = t;
-  }
-  if (!start) return out;
-  out.iae = iae;
-  double tilt = 0.0;
-  const auto t_stamp = truth.column("stamp_ns");
-  const std::array<std::size_t, 4> c_q = {truth.column("orientation_w"), truth.column("orientation_x"),
-                                          truth.column("orientation_y"), truth.column("orientation_z")};
-  for (std::size_t i = 0; i < truth.rows(); ++i) {
-    const uint64_t t = truth.integer(i, t_stamp);
-    if (t < *start || t > end_ns) continue;
-    tilt = std::max(tilt, tilt_deg({truth.number(i, c_q[0]), truth.number(i, c_q[1]), truth.number(i, c_q[2]),
-                                    truth.number(i, c_q[3])}));
-  }
-  out.max_tilt_deg = tilt;
-  return out;
-}
-
-template <class Flight>
-SquareResult fly_square(Flight& flight) {
-  flight.start_and_arm();
-  if (::testing::Test::HasFatalFailure()) return {};
-  auto& obs = flight.observer();
-  const bool started = obs.wait_for(
-      [](const Snapshot& s) { return s.controller && s.controller->reference_position()[0] == 1.0; },
-      Seconds(60));
-  EXPECT_TRUE(started) << "the square never started";
-  const bool back = started && obs.wait_for(
-                                   [](const Snapshot& s) {
-                                     return s.controller && s.controller->reference_position()[0] == 0.0 &&
-                                            s.controller->reference_position()[1] == 0.0 &&
-                                            s.setpoint_changed_at &&
-                                            Clock::now() - *s.setpoint_changed_at > Seconds(3.5);
-                                   },
-                                   Seconds(60));
-  EXPECT_TRUE(back) << "the square was not flown to its end";
-  EXPECT_TRUE(flight.stack().dead().empty());
-  flight.stop();
-  SquareResult result =
-      square_result(flight.table("pf_controller_status.csv"), flight.table("pf_sim_truth.csv"));
-  if constexpr (std::is_same_v<Flight, Px4Flight>)
-    result.saturated_steps = flight.report()["vehicle"]["saturated_steps"].template get<uint64_t>();
-  return result;
-}
-
-// The sim backend in the same conditions: pf-plant instead of bridge + emulator.
-class SimFlight {
- public:
-  SimFlight(int domain, const std::string& mission) : dir_(fresh_dir("px4-square-sim")), observer_(domain) {
-    write_file(dir_ / "controller.yaml", kControllerConfig);
-    StackOptions o;
-    o.dir = dir_;
-    o.bin_dir = std::filesystem::path(bin(""));
-    o.domain = domain;
-    o.mission = mission;
-    o.controller_config = (dir_ / "controller.yaml").string();
-    o.plant_duration_s = kDurationS;
-    stack_ = std::make_unique<RealtimeStack>(o);
-  }
-  ~SimFlight() { stack_->stop_all(Seconds(10.0)); }
-  void start_and_arm() {
-    std::string error;
-    ASSERT_TRUE(stack_->start_all(&error)) << error;
-    std::string out;
-    ASSERT_EQ(stack_->arm(60.0, &out), 0) << out;
-  }
-  void stop() {
-    for (const auto& [service, st] : stack_->stop_all(Seconds(20.0)))
-      EXPECT_TRUE(exited_zero(st)) << name(service) << ": " << describe_status(st);
-  }
-  CsvTable table(const std::string& file) const {
-    return CsvTable::load((dir_ / "logger-1" / file).string());
-  }
-  Observer& observer() { return observer_; }
-  RealtimeStack& stack() { return *stack_; }
-
- private:
-  std::filesystem::path dir_;
-  Observer observer_;
-  std::unique_ptr<RealtimeStack> stack_;
-};
-
-TEST(Px4Flight, SquareThroughBridgeAndEmulatorTracksLikeTheSimBackend) {
-  const auto mission_dir = fresh_dir("px4-square-mission");
-  write_file(mission_dir / "late_square.yaml", kSquareMission);
-  const std::string mission = (mission_dir / "late_square.yaml").string();
-  SquareResult sim, px4;
-  {
-    SimFlight flight(221, mission);
-    sim = fly_square(flight);
-  }
-  {
-    // The direct simulation has no motors: it applies whatever the controller asks. At the corners
-    // the lab profile asks for up to 1 N m with 9 N of thrust, which the shipped airframe's motors
-    // (4 x 2.5 N at 0.18 m) cannot all give, and the clipped thrust shows in z. So that the two
-    // flights differ only by the bridge and the emulated PX4, both sides get an airframe whose
-    // motors cover that envelope (same constants in both configs: the bridge normalises with
-    // them, the emulator's allocation undoes it).
-    const std::string airframe = "{arm_length_m: 0.4, max_thrust_per_rotor_n: 6.0, yaw_moment_ratio_m: 0.02}";
-    Px4Flight::Options o;
-    o.mission = mission;
-    o.bridge_yaml = "airframe: " + airframe + "\n";
-    o.emulator_yaml = "airframe: {arm_length_m: 0.4, rotor_max_thrust_n: 6.0, yaw_moment_ratio_m: 0.02}\n";
-    Px4Flight flight("square", 222, o);
-    px4 = fly_square(flight);
-  }
-  const char* axes = "xyz";
-  for (int a = 0; a < 3; ++a) {
-    std::cout << "square IAE " << axes[a] << ": sim " << sim.iae[a] << " m s, px4 " << px4.iae[a] << " m s ("
-              << 100.0 * (px4.iae[a] / sim.iae[a] - 1.0) << " %)\n";
-  }
-  std::cout << "motor saturation in the PX4 flight: " << px4.saturated_steps << " steps\n";
-  std::cout << "max tilt: sim " << sim.max_tilt_deg << " deg, px4 " << px4.max_tilt_deg
-            << " deg (limit 60)\n";
-  for (int a = 0; a < 3; ++a) {
-    ASSERT_TRUE(std::isfinite(sim.iae[a]) && std::isfinite(px4.iae[a]));
-    EXPECT_NEAR(px4.iae[a] / sim.iae[a], 1.0, 0.05) << axes[a];
-  }
-  EXPECT_LT(px4.max_tilt_deg, 60.0);
-  EXPECT_EQ(px4.saturated_steps, 0u) << "the comparison assumes motors that never clip";
-}
-
 }  // namespace
-}  // namespace pf::test
+}  // namespace pf::test::px4
