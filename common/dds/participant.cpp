@@ -185,6 +185,10 @@ fdds::Topic* Participant::topic_for(const std::string& topic, fdds::TypeSupport 
   return created;
 }
 
+const char* participant_profile_for(QosSet set) {
+  return set == QosSet::Lockstep ? kDefaultParticipantProfile : kUdpParticipantProfile;
+}
+
 // The profile is looked up before the topic exists, so an unknown name leaves nothing behind.
 std::string qos_profile_name(const std::string& topic, QosSet set) {
   if (set == QosSet::Lockstep) return topic;

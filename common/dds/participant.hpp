@@ -40,6 +40,13 @@ class Participant;
 enum class QosSet { Lockstep, Realtime, RealtimeRecorder };
 // "realtime:pf/vehicle/imu" for (pf/vehicle/imu, Realtime); the topic itself for Lockstep.
 std::string qos_profile_name(const std::string& topic, QosSet set);
+// The participant profile of a clock world: shared memory for lockstep, UDPv4 127.0.0.1 for
+// realtime. A realtime process may be killed or stopped mid-flight, and Fast DDS 2.9's SHM
+// transport then leaves that reader's port mutex held ("owner died without unlocking?"): every
+// writer to the port blocks about 1 s per attempt, the vehicle's loop with it. Over UDP a dead or
+// stopped reader costs its writers nothing (measured: the realtime fault tests failed 2 of 2 runs
+// with SHM, a stopped controller's cut came after 2.17 s; 2 of 2 passed with UDP).
+const char* participant_profile_for(QosSet set);
 
 namespace detail {
 

@@ -7,7 +7,8 @@ namespace pf::dds {
 // Participant profile every passiflight participant uses unless told otherwise:
 // discovery over UDPv4 127.0.0.1 (unicast only), user data over shared memory.
 inline constexpr const char* kDefaultParticipantProfile = "pf_shm";
-// Same discovery, user data over UDPv4 127.0.0.1: for packet captures on lo.
+// Same discovery, user data over UDPv4 127.0.0.1: every realtime process (participant_profile_for)
+// and packet captures on lo.
 inline constexpr const char* kUdpParticipantProfile = "pf_udp";
 
 // Path of the project's profile file: $PF_DDS_PROFILES if set, else the file in the source tree

@@ -62,7 +62,8 @@
     </rtps>
   </participant>
 
-  <!-- Same discovery, user data over UDPv4 127.0.0.1 only: for packet captures on lo. -->
+  <!-- Same discovery, user data over UDPv4 127.0.0.1 only: every realtime process uses it (a killed
+       or stopped SHM reader blocks its writers ~1 s, see participant_profile_for), and captures on lo. -->
   <participant profile_name="pf_udp">
     <rtps>
       <useBuiltinTransports>false</useBuiltinTransports>

@@ -6,6 +6,7 @@
 #include "config/yaml_config.hpp"
 #include "controller/controller_node.hpp"
 #include "dds/app.hpp"
+#include "support/clock_qos.hpp"
 #include "support/close_guard.hpp"
 
 int main(int argc, char** argv) {
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
     node_config.clock = pf::service::parse_clock_mode(clock);
     node_config.fault = fault;
     const auto loaded = pf::control::load_profile(profile_name);
-    pf::dds::Participant participant(common.domain, "pf-controller");
+    pf::dds::Participant participant(common.domain, "pf-controller",
+                                     pf::service::participant_profile(node_config.clock));
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-controller");
     pf::controller::ControllerNode node(participant, common.vehicle, loaded, node_config, health);
     pf::service::CloseParticipantFirst close_first(participant);

@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
     // Files before DDS: a bad mapping or config is refused before anything flies.
     pf::joystick::JoystickPilot pilot(pf::joystick::load_mapping(config.mapping), config.pilot);
     pf::joystick::JsDevice js(config.device);
-    pf::dds::Participant participant(common.domain, "pf-joystick");
+    pf::dds::Participant participant(common.domain, "pf-joystick",
+                                     pf::dds::participant_profile_for(pf::dds::QosSet::Realtime));
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-joystick");
     pf::joystick::JoystickNode node(participant, common.vehicle, js, pilot, config, health);
     pf::service::CloseParticipantFirst close_first(participant);

@@ -165,7 +165,8 @@ Recorder::Recorder(RecorderOptions options)
     setpoint_channel_ = channel(dds::kSetpoint);
     vehicle_status_channel_ = channel(dds::kVehicleStatus);
 
-    participant_ = std::make_unique<dds::Participant>(options_.domain, kLoggerNodeName);
+    participant_ = std::make_unique<dds::Participant>(options_.domain, kLoggerNodeName,
+                                                       dds::participant_profile_for(options_.qos));
     ack_writer_ = participant_->make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
     for (auto& channel : channels_) {
         with_topic_type(channel->topic, [&]<class PubSubType>() { subscribe<PubSubType>(*channel); });

@@ -9,6 +9,7 @@
 #include "mocap/backend_factory.hpp"
 #include "mocap/dds_pose_sink.hpp"
 #include "sim/loop_timing.hpp"
+#include "support/clock_qos.hpp"
 #include "support/close_guard.hpp"
 
 int main(int argc, char** argv) {
@@ -55,11 +56,9 @@ int main(int argc, char** argv) {
         config.rate_hz > 0 ? config.rate_hz : pf::control::load_profile(config.profile).position_rate_hz;
     const auto period = pf::sim::LoopTiming::from_rates(hz, hz).attitude_period_ns;
 
-    pf::dds::Participant participant(common.domain, "pf-mocap");
+    pf::dds::Participant participant(common.domain, "pf-mocap", pf::service::participant_profile(config.clock));
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-mocap");
-    pf::mocap::DdsPoseSink sink(participant, config.clock == pf::service::ClockMode::Realtime
-                                                 ? pf::dds::QosSet::Realtime
-                                                 : pf::dds::QosSet::Lockstep);
+    pf::mocap::DdsPoseSink sink(participant, pf::service::qos_set(config.clock));
     auto backend = pf::mocap::make_backend(config, participant, health, common.vehicle, period);
     pf::service::CloseParticipantFirst close_first(participant);
     if (config.type == "sim") {

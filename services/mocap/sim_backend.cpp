@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "support/lockstep_ack.hpp"
+#include "support/clock_qos.hpp"
 #include "support/msg_convert.hpp"
 
 namespace pf::mocap {
@@ -22,7 +23,7 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
                                            {"stop", "freeze", "untracked"})) {
   const auto qos =
-      config_.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep;
+      service::qos_set(config_.clock);
   truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
       dds::kSimTruth,
       [this](const pf::msg::SimTruth& t) {

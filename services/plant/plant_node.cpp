@@ -4,6 +4,7 @@
 
 #include <thread>
 
+#include "support/clock_qos.hpp"
 #include "support/msg_convert.hpp"
 #include "support/vehicle_status_message.hpp"
 
@@ -33,10 +34,10 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
       timing_(timing),
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
                                            {"imu-stop"})),
-      qos_(config.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep),
+      qos_(service::qos_set(config.clock)),
       vehicle_(config.safety, plant_config(config, timing), config.initial),
       imu_model_(sim::noise_by_name(config.noise), config.seed),
-      participant_(common.domain, "pf-plant"),
+      participant_(common.domain, "pf-plant", service::participant_profile(config.clock)),
       health_(participant_, common.vehicle, "pf-plant"),
       peers_(participant_, common.vehicle) {
   const bool lockstep = config_.clock == service::ClockMode::Lockstep;

@@ -50,7 +50,7 @@ Px4BridgeNode::Px4BridgeNode(const BridgeConfig& config, const dds::CommonOption
           config.safety, config.airframe, supervisor_,
           [this](const px4::NormalisedSetpoint& s) { publish_setpoint(s); }, [] {}),
       odometry_to_imu_(config.gravity),
-      participant_(common.domain, "pf-px4-bridge"),
+      participant_(common.domain, "pf-px4-bridge", dds::participant_profile_for(dds::QosSet::Realtime)),
       health_(participant_, common.vehicle, "pf-px4-bridge") {
   if (const std::string hover = px4::hover_check(config_.airframe, config_.mass_kg, config_.gravity);
       !hover.empty())

@@ -6,6 +6,7 @@
 #include "config/yaml_config.hpp"
 #include "dds/app.hpp"
 #include "setpoint/setpoint_node.hpp"
+#include "support/clock_qos.hpp"
 #include "support/close_guard.hpp"
 
 namespace {
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
     config.node.fault = fault;
     // Parse the mission before touching DDS: a bad file is refused before anything flies.
     pf::setpoint::MissionSource source(pf::mission::load_mission(config.mission));
-    pf::dds::Participant participant(common.domain, "pf-setpoint");
+    pf::dds::Participant participant(common.domain, "pf-setpoint", pf::service::participant_profile(config.node.clock));
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-setpoint");
     pf::setpoint::SetpointNode node(participant, common.vehicle, source, config.node);
     pf::service::CloseParticipantFirst close_first(participant);

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "support/lockstep_ack.hpp"
+#include "support/clock_qos.hpp"
 #include "support/msg_convert.hpp"
 
 namespace pf::setpoint {
@@ -18,7 +19,7 @@ SetpointNode::SetpointNode(dds::Participant& participant, uint32_t vehicle, Setp
                                            {"stop"})) {
   writer_ = participant.make_writer<pf::msg::SetpointPubSubType>(
       dds::kSetpoint,
-      config_.clock == service::ClockMode::Realtime ? dds::QosSet::Realtime : dds::QosSet::Lockstep);
+      service::qos_set(config_.clock));
   if (config_.clock == service::ClockMode::Lockstep) {
     ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
     clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(

@@ -34,6 +34,22 @@ TEST_F(DdsTest, OwnAnnouncedLocatorsAreLoopbackOrShm) {
     }
 }
 
+// Realtime processes carry user data over UDP on 127.0.0.1 only: a killed or stopped SHM reader
+// would block their writers (participant_profile_for). Lockstep keeps SHM.
+TEST_F(DdsTest, RealtimeParticipantsAnnounceNoShmLocator) {
+    const std::uint32_t domain = claim_domain(119);
+    Participant realtime(domain, "pf-test-realtime", participant_profile_for(QosSet::Realtime));
+    Participant recorder(domain, "pf-test-recorder", participant_profile_for(QosSet::RealtimeRecorder));
+    for (const Participant* p : {&realtime, &recorder}) {
+        const auto locators = p->announced_locators();
+        ASSERT_FALSE(locators.empty());
+        for (const auto& locator : locators) {
+            EXPECT_EQ(locator.rfind("UDPv4:127.0.0.1:", 0), 0u) << locator;
+        }
+    }
+    EXPECT_STREQ(participant_profile_for(QosSet::Lockstep), kDefaultParticipantProfile);
+}
+
 // What a second, independent participant learns in SPDP about the first one.
 class DiscoveryRecorder final : public fdds::DomainParticipantListener {
 public:

@@ -60,7 +60,8 @@ PlayStats play_timed(const PlayOptions& options) {
         throw std::runtime_error("--topics '" + options.topics_regex + "': invalid regular expression: " + e.what());
     }
 
-    pf::dds::Participant participant(options.domain, "pf-bag-play");
+    pf::dds::Participant participant(options.domain, "pf-bag-play",
+                                     pf::dds::participant_profile_for(pf::dds::QosSet::Realtime));
     std::map<std::uint16_t, pf::dds::RawWriter*> writers;
     pf::dds::RawPublisher publisher(participant);
     std::map<std::string, pf::dds::RawWriter*> by_topic;

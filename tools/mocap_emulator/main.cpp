@@ -246,7 +246,8 @@ int main(int argc, char** argv) {
     spdlog::info("{} on {}:{} at {} Hz, axes {}, {} bodies", protocol, bind, system->port(), rate_hz, axes,
                  bodies.size());
 
-    pf::dds::Participant participant(common.domain, "pf-mocap-emulator");
+    pf::dds::Participant participant(common.domain, "pf-mocap-emulator",
+                                     pf::dds::participant_profile_for(pf::dds::QosSet::Realtime));
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-mocap-emulator");
     std::mutex mutex;
     std::map<uint32_t, pf::msg::SimTruth> truth;

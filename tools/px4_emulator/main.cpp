@@ -53,7 +53,7 @@ class Emulator {
         report_path_(std::move(report_path)),
         commander_(config.commander),
         sim_(config.sim),
-        participant_(common.domain, kProcess) {
+        participant_(common.domain, kProcess, pf::dds::participant_profile_for(pf::dds::QosSet::Realtime)) {
     const Release r = config_.release;
     status_ = out_writer("vehicle_status", "VehicleStatus", body_size<VehicleStatus>(r));
     odometry_ = out_writer("vehicle_odometry", "VehicleOdometry", body_size<VehicleOdometry>(r));
