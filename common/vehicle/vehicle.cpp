@@ -57,7 +57,8 @@ std::string seconds(double s) { return fmt::format("{:.3f} s", s); }
 Vehicle::Vehicle(const SafetyConfig& config)
     : config_(config),
       timeout_ns_(seconds_to_ns(config.command_timeout_s)),
-      disarm_ns_(seconds_to_ns(config.disarm_after_stale_s)) {
+      disarm_ns_(seconds_to_ns(config.disarm_after_stale_s)),
+      late_ns_(seconds_to_ns(config.command_late_s)) {
   status_.reason = "disarmed: waiting for ARM";
 }
 
@@ -103,6 +104,7 @@ Verdict Vehicle::submit(const Command& c, uint64_t now_ns) {
   if (clamped) ++status_.commands_clamped;
   have_accepted_ = true;
   last_accepted_ns_ = now_ns;
+  set_late_locked(false);
   apply(s);
   if (!status_.motors_on) {
     status_.motors_on = true;
@@ -186,6 +188,7 @@ void Vehicle::staleness_locked(uint64_t now_ns) {
   }
   if (now_ns <= last_accepted_ns_) return;
   const uint64_t age = now_ns - last_accepted_ns_;
+  if (late_ns_ > 0 && age > late_ns_ && status_.motors_on) set_late_locked(true);
   if (age > disarm_ns_) {
     cut_locked("");
     set_arming_locked(Arming::Disarmed,
@@ -197,9 +200,16 @@ void Vehicle::staleness_locked(uint64_t now_ns) {
   }
 }
 
+void Vehicle::set_late_locked(bool late) {
+  if (status_.commands_late == late) return;
+  status_.commands_late = late;
+  ++status_.version;
+}
+
 void Vehicle::cut_locked(const std::string& reason) {
   cut_motors();
   status_.motors_on = false;
+  set_late_locked(false);
   if (!reason.empty()) set_reason_locked(reason);
 }
 

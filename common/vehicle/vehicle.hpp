@@ -37,6 +37,10 @@ struct ActuatorSetpoint {
 
 struct SafetyConfig {
   double command_timeout_s = 0.05;    // an accepted command older than this: motors cut
+  // Armed with the motors on and the last accepted command older than this: `commands_late` in
+  // the status, at once, while the cut still waits for command_timeout_s. Detection within a few
+  // command periods without cutting on every scheduling hiccup of a loaded host. 0: off.
+  double command_late_s = 0.0;
   double disarm_after_stale_s = 0.5;  // stale this long: disarmed, a new ARM is needed
   bool limits_enabled = false;        // clamp to the envelope below (off: the paper's unlimited plant)
   double min_thrust_n = 0.0;
@@ -57,6 +61,7 @@ struct VehicleStatus {
   Arming arming = Arming::Disarmed;
   bool motors_on = false;      // an accepted, fresh command is being applied
   bool command_fresh = false;  // the last command seen (accepted or not) is within the timeout
+  bool commands_late = false;  // motors on, the last accepted command older than command_late_s
   bool armable = false;
   uint64_t commands_accepted = 0;
   uint64_t commands_refused = 0;
@@ -66,7 +71,7 @@ struct VehicleStatus {
   std::string last_control_sender;
   std::string reason;    // the latest refusal, cut or state change
   std::string not_armable;  // while not armed: why an ARM now would be refused ("" if it would not)
-  uint64_t version = 0;  // grows on every change of arming, motors_on or reason
+  uint64_t version = 0;  // grows on every change of arming, motors_on, commands_late or reason
 };
 
 class Vehicle {
@@ -113,11 +118,13 @@ class Vehicle {
   void set_reason_locked(const std::string& reason, const std::string& kind = "");
   void cut_locked(const std::string& reason);
   void staleness_locked(uint64_t now_ns);
+  void set_late_locked(bool late);
   double age_s(uint64_t since_ns, uint64_t now_ns) const;
 
   SafetyConfig config_;
   uint64_t timeout_ns_;
   uint64_t disarm_ns_;
+  uint64_t late_ns_;
   mutable std::mutex mutex_;  // DDS threads (commands, controls, deadlines) and the vehicle loop
   VehicleStatus status_;
   bool have_seen_ = false;

@@ -4,6 +4,7 @@ clock: lockstep
 arm_at_start: true            # lockstep: armed the first time its inputs are ready (deterministic)
 failsafe:
   pose_timeout_s: 0           # 0: lockstep 2.5 position-loop periods (lab: 25 ms), realtime 0.1 s
+  pose_late_s: 0              # 0: 2.5 position-loop periods (lab: 25 ms): pose_late in the status, no action yet
   imu_timeout_s: 0            # 0: lockstep 2.5 attitude-loop periods (lab: 5 ms), realtime 0.05 s
   setpoint_timeout_s: 2.5     # set-point sources re-send every 1 s; after this the last one holds
   detect_frozen_pose: true    # a pose bit-identical to the previous one is not fresh while flying

@@ -53,7 +53,8 @@ ControllerCore::ControllerCore(const control::ControllerProfile& profile, const 
       failsafe_(resolve(failsafe, profile)),
       pose_limit_ns_(to_ns(failsafe_.pose_timeout_s)),
       imu_limit_ns_(to_ns(failsafe_.imu_timeout_s)),
-      setpoint_limit_ns_(to_ns(failsafe_.setpoint_timeout_s)) {}
+      setpoint_limit_ns_(to_ns(failsafe_.setpoint_timeout_s)),
+      pose_late_ns_(to_ns(failsafe_.pose_late_s)) {}
 
 bool ControllerCore::admit_setpoint(const control::Reference& r) {
   const bool valid = r.position.allFinite() && r.velocity.allFinite() && std::isfinite(r.yaw) &&
@@ -87,11 +88,16 @@ bool ControllerCore::on_pose(const Eigen::Vector3d& position, const Eigen::Quate
   // re-sending its last frame. Not while Idle or Failsafe, nor while armed but resting on the ground
   // with about its weight in thrust or less (waiting for a take-off): an ideal simulated vehicle at
   // rest repeats. Once the thrust clearly lifts it, a pose that does not move is frozen again.
+  // Nor while the IMU (attitude, rate and specific force) has not changed either since the last
+  // fresh pose: an ideal simulated hover settles on a floating-point fixed point (seen after ~20 s
+  // of a noise-free realtime hover) where every sensor repeats because nothing moves. A stuck
+  // bridge repeats while the IMU goes on changing; an IMU without specific force cannot tell.
   const auto& pbc = pbc_.config();
   const bool resting = last_output_.thrust <= kRestingThrustRatio * pbc.mass_kg * pbc.gravity &&
                        position.z() <= failsafe_.ground_z_m + kRestingHeightM;
-  if (mode_ == Mode::Flying && failsafe_.detect_frozen_pose && !resting && last_pose_ &&
-      position == last_pose_->position && orientation.coeffs() == last_pose_->orientation.coeffs()) {
+  if (mode_ == Mode::Flying && failsafe_.detect_frozen_pose && !resting && imu_moved_since_pose_ &&
+      last_pose_ && position == last_pose_->position &&
+      orientation.coeffs() == last_pose_->orientation.coeffs()) {
     ++poses_frozen_;
     ++poses_frozen_since_fresh_;
     return false;
@@ -99,6 +105,7 @@ bool ControllerCore::on_pose(const Eigen::Vector3d& position, const Eigen::Quate
   last_pose_ = Pose{position, orientation, velocity, stamp_ns};
   pose_fresh_ns_ = now_ns;
   pose_fed_ = false;
+  imu_moved_since_pose_ = false;
   poses_rejected_since_fresh_ = poses_frozen_since_fresh_ = 0;
   // In Failsafe the pose that could not be trusted a moment ago does not steer the descent.
   if (mode_ == Mode::Failsafe) return false;
@@ -120,7 +127,12 @@ std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(
     return std::nullopt;
   }
   imu_fresh_ns_ = now_ns;
+  const bool has_accel = accel_body && accel_body->allFinite();
+  if (!has_accel || q.coeffs() != last_q_.coeffs() || omega_body != last_omega_ || *accel_body != last_accel_)
+    imu_moved_since_pose_ = true;
   last_q_ = q;
+  last_omega_ = omega_body;
+  if (has_accel) last_accel_ = *accel_body;
   // A measured specific force describes the interval that just ended, as the last command was
   // meant to; measured, it also holds when the vehicle's mass or motors differ from the model.
   const control::PbcConfig& model = pbc_.config();
@@ -147,6 +159,7 @@ std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(
 bool ControllerCore::check(uint64_t now_ns) {
   const Mode mode_before = mode_;
   const std::string reason_before = reason_;
+  const bool late_before = pose_late_;
   const FailsafeConfig& f = failsafe_;
   setpoint_stale_ = setpoint_fresh_ns_ && older_than(now_ns, *setpoint_fresh_ns_, setpoint_limit_ns_);
 
@@ -183,7 +196,9 @@ bool ControllerCore::check(uint64_t now_ns) {
     landed_ = true;
     reason_ = "failsafe descent: touched down, motors off";
   }
-  return mode_ != mode_before || reason_ != reason_before;
+  // After the failsafe decision: once FAILSAFE, the mode says more than lateness.
+  pose_late_ = mode_ == Mode::Flying && older_than(now_ns, pose_fresh_ns_.value_or(0), pose_late_ns_);
+  return mode_ != mode_before || reason_ != reason_before || pose_late_ != late_before;
 }
 
 bool ControllerCore::inputs_fresh(uint64_t now_ns) const {

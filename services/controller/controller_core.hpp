@@ -53,7 +53,8 @@ class ControllerCore {
   std::optional<control::AttitudeLoopOutput> on_attitude(
       const Eigen::Quaterniond& q, const Eigen::Vector3d& omega_body, uint64_t now_ns,
       const std::optional<Eigen::Vector3d>& accel_body = {});
-  // Evaluates the ages (and the descent's touchdown); true when the mode or its reason changed.
+  // Evaluates the ages (and the descent's touchdown); true when the mode, its reason or
+  // pose_late() changed.
   // Called from on_attitude, and by the service on a timer so a silent IMU is noticed.
   bool check(uint64_t now_ns);
 
@@ -64,6 +65,8 @@ class ControllerCore {
   // "" while flying normally; otherwise why not (fits the IDL's string<160>).
   const std::string& mode_reason() const { return reason_; }
   bool landed() const { return landed_; }
+  // Flying, and the last fresh pose is older than pose_late_s (as of the last check()).
+  bool pose_late() const { return pose_late_; }
   // Failsafe because the IMU went silent: the service then sends nothing at all, so the vehicle's
   // own timeout cuts the motors and disarms it, even if samples come back.
   bool imu_lost() const {
@@ -100,6 +103,8 @@ class ControllerCore {
   control::PbcController pbc_;
   FailsafeConfig failsafe_;
   uint64_t pose_limit_ns_, imu_limit_ns_, setpoint_limit_ns_;  // the timeouts above
+  uint64_t pose_late_ns_;
+  bool pose_late_ = false;
   Mode mode_ = Mode::Idle;
   Cause cause_ = Cause::None;
   std::string reason_ = "not armed";
@@ -119,6 +124,11 @@ class ControllerCore {
 
   std::optional<uint64_t> imu_fresh_ns_;
   Eigen::Quaterniond last_q_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d last_omega_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_accel_ = Eigen::Vector3d::Zero();
+  // The IMU reported a different attitude, rate or specific force since the last fresh pose, or
+  // gave no specific force (then a repeat is judged on the pose alone).
+  bool imu_moved_since_pose_ = true;
 
   // Vertical dead reckoning from the last fresh pose with the accelerations commanded since.
   double z_est_ = 0.0, vz_est_ = 0.0;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "support/lockstep_ack.hpp"
@@ -11,7 +12,14 @@ namespace pf::controller {
 namespace {
 // Realtime: how often the watchdog looks at the ages when no sample arrives.
 constexpr auto kCheckPeriod = std::chrono::milliseconds(1);
-// A status sample every this many IMU steps while no pose drives the position loop (failsafe).
+// A turn of the loop this much later than the last one: this process itself did not run (SIGSTOP,
+// a long deschedule). What its inputs sent meanwhile is still on its way in from the DDS threads,
+// so the watchdog waits this long for it before judging ages: otherwise a controller continued
+// after a stop would declare its IMU lost at once, from its own stall (seen in pf-bench-faults).
+constexpr auto kOwnStall = std::chrono::milliseconds(20);
+constexpr auto kDrainAfterOwnStall = std::chrono::milliseconds(10);
+// A status sample every this many IMU steps while no pose drives the position loop (failsafe, a
+// late pose): best effort, so one lost sample does not hide the state.
 constexpr uint64_t kFailsafeStatusEvery = 10;
 const char* mode_name(Mode m) {
   switch (m) {
@@ -84,14 +92,25 @@ ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle,
                                                                               });
   }
   const auto& f = core_.failsafe_config();
-  spdlog::info("watchdog: pose {:.4f} s, IMU {:.4f} s, set-point {:.1f} s; failsafe descent {:.2f} m/s",
-               f.pose_timeout_s, f.imu_timeout_s, f.setpoint_timeout_s, f.descent_speed_mps);
+  spdlog::info(
+      "watchdog: pose {:.4f} s (late after {:.4f} s), IMU {:.4f} s, set-point {:.1f} s; failsafe descent "
+      "{:.2f} m/s",
+      f.pose_timeout_s, f.pose_late_s, f.imu_timeout_s, f.setpoint_timeout_s, f.descent_speed_mps);
 }
 
 void ControllerNode::on_mode_change(uint64_t now_ns) {
   const Mode mode = core_.mode();
   const std::string& reason = core_.mode_reason();
-  if (mode == last_mode_ && reason == last_reason_) return;
+  const bool late = core_.pose_late();
+  if (mode == last_mode_ && reason == last_reason_) {
+    if (late == last_pose_late_) return;
+    // Published at once (that is the detection); logged at debug only: a loaded host makes it flap.
+    last_pose_late_ = late;
+    publish_status(lockstep_ ? now_ns : last_imu_stamp_ns_, now_ns);
+    spdlog::debug("pose {}", late ? "late" : "on time again");
+    return;
+  }
+  last_pose_late_ = late;
   // Recorded at the moment it happens (simulated time in lockstep, the vehicle's IMU clock in
   // realtime), so a fault's detection time can be read off the recording.
   publish_status(lockstep_ ? now_ns : last_imu_stamp_ns_, now_ns);
@@ -166,6 +185,7 @@ void ControllerNode::publish_status(uint64_t stamp_ns, uint64_t now_ns) {
   st.attitude_error(service::to_array(core_.last_attitude_output().attitude_error));
   st.setpoints_rejected(core_.setpoints_rejected());
   st.inputs_fresh(core_.inputs_fresh(now_ns));
+  st.pose_late(core_.pose_late());
   st.mode_reason(core_.mode_reason().substr(0, 160));
   st.setpoint_source(mux_.owner().substr(0, 32));
   const auto& reference = core_.reference();
@@ -198,7 +218,7 @@ bool ControllerNode::handle_imu(const pf::msg::ImuState& imu, uint64_t now_ns) {
                         service::to_eigen(imu.accel_body()));
   on_mode_change(now_ns);
   ++imu_steps_;
-  if (core_.mode() == Mode::Failsafe && imu_steps_ % kFailsafeStatusEvery == 0)
+  if ((core_.mode() == Mode::Failsafe || core_.pose_late()) && imu_steps_ % kFailsafeStatusEvery == 0)
     publish_status(imu.stamp_ns(), now_ns);
   if (!out || core_.imu_lost()) return false;
   // Not armed: nothing to fly, but the stream stays fresh and says whether the inputs are, for
@@ -274,8 +294,13 @@ bool ControllerNode::try_answer_control() {
 
 int ControllerNode::run() {
   auto next_check = std::chrono::steady_clock::now();
+  auto last_turn = next_check;
   while (!dds::StopSignal::requested()) {
     auto event = events_.pop(lockstep_ ? std::chrono::milliseconds(200) : kCheckPeriod);
+    const auto turn = std::chrono::steady_clock::now();
+    if (!lockstep_ && turn - last_turn > kOwnStall)
+      next_check = std::max(next_check, turn + kDrainAfterOwnStall);
+    last_turn = turn;
     // Only with the queue drained: after this process was descheduled, samples already waiting
     // must refresh the ages before the watchdog judges them.
     if (!lockstep_ && !event && std::chrono::steady_clock::now() >= next_check) {

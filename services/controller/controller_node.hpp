@@ -84,6 +84,7 @@ class ControllerNode {
       status_due_stamp_;  // lockstep: a position-loop status to publish after the IMU step
   Mode last_mode_ = Mode::Idle;
   std::string last_reason_;
+  bool last_pose_late_ = false;
   bool fault_logged_ = false;
 };
 

@@ -6,8 +6,12 @@
 namespace pf::controller {
 
 struct FailsafeConfig {
-  double pose_timeout_s = 0;        // 0: 2.5 position-loop periods of the profile (1 / position_rate_hz)
-  double imu_timeout_s = 0;         // 0: 2.5 attitude-loop periods
+  double pose_timeout_s = 0;  // 0: 2.5 position-loop periods of the profile (1 / position_rate_hz)
+  double imu_timeout_s = 0;   // 0: 2.5 attitude-loop periods
+  // Flying with the last fresh pose older than this: `pose_late` in the status at once, while
+  // FAILSAFE still waits for pose_timeout_s, so a loss is seen within a few frames without a
+  // descent on every scheduling hiccup of a loaded host. 0: 2.5 position-loop periods.
+  double pose_late_s = 0;
   double setpoint_timeout_s = 2.5;  // set-point publishers re-send at least every 1 s; 0: never stale
   // A pose bit-identical to the previous one is not fresh (only while Flying).
   bool detect_frozen_pose = true;
@@ -21,6 +25,7 @@ struct FailsafeConfig {
 
 // 2.5 periods: one late sample is tolerated, two missing in a row are not.
 inline constexpr double kTimeoutPeriods = 2.5;
+inline constexpr double kLatePeriods = 2.5;
 
 // Resolves the 0 defaults from the profile's rates (and setpoint_timeout_s = 0 to +infinity);
 // throws std::invalid_argument for a negative or NaN timeout.

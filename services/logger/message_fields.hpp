@@ -66,6 +66,7 @@ void visit_fields(const pf::msg::ControllerStatus& m, V& v) {
     v("attitude_error", m.attitude_error());
     v("setpoints_rejected", m.setpoints_rejected());
     v("inputs_fresh", m.inputs_fresh());
+    v("pose_late", m.pose_late());
     v("mode_reason", m.mode_reason());
     v("setpoint_source", m.setpoint_source());
     v("reference_position", m.reference_position());
@@ -89,6 +90,7 @@ void visit_fields(const pf::msg::VehicleStatus& m, V& v) {
     v("arming", m.arming());
     v("motors_on", m.motors_on());
     v("command_fresh", m.command_fresh());
+    v("commands_late", m.commands_late());
     v("armable", m.armable());
     v("commands_accepted", m.commands_accepted());
     v("commands_refused", m.commands_refused());

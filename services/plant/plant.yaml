@@ -20,5 +20,6 @@ lockstep:
 ground: {enabled: true, height_m: 0}   # the vehicle rests on z = height_m until thrust exceeds its weight
 safety:                      # the vehicle base's checks, the same for every backend (vehicle time)
   command_timeout_s: 0.05    # a command answering an older state is refused; none accepted for this long: motors cut
+  command_late_s: 0          # none accepted for this long: commands_late in the status (0: 2.5 command periods)
   disarm_after_stale_s: 0.5  # commands stale this long: disarmed, a new ARM is needed
 status_period_s: 0.1         # pf/vehicle/status at least this often, and on every change

@@ -62,8 +62,9 @@ PlantConfig load_plant_config(const std::string& path) {
   }
   if (root.has("safety")) {
     const auto s = root.child("safety");
-    s.require_keys_within({"command_timeout_s", "disarm_after_stale_s"});
+    s.require_keys_within({"command_timeout_s", "command_late_s", "disarm_after_stale_s"});
     s.read("command_timeout_s", c.safety.command_timeout_s, positive);
+    s.read("command_late_s", c.safety.command_late_s, {0.0, 10.0});
     s.read("disarm_after_stale_s", c.safety.disarm_after_stale_s, positive);
   }
   root.read("status_period_s", c.status_period_s, positive);

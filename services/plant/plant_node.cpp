@@ -25,6 +25,14 @@ vehicle::Command to_command(const pf::msg::ActuatorCommand& c) {
 sim::PlantConfig plant_config(const PlantConfig& c, const sim::LoopTiming& timing) {
   return {c.vehicle, c.actuator_limits, c.ground, timing.plant_substeps};
 }
+// Commands come once per plant step: one late is tolerated, two missing in a row are not (the
+// lockstep timeouts' rule).
+constexpr double kCommandLatePeriods = 2.5;
+
+vehicle::SafetyConfig with_late_default(vehicle::SafetyConfig s, const sim::LoopTiming& timing) {
+  if (s.command_late_s == 0.0) s.command_late_s = kCommandLatePeriods * timing.attitude_period_s();
+  return s;
+}
 }  // namespace
 
 PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common,
@@ -35,7 +43,7 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
                                            {"imu-stop"})),
       qos_(service::qos_set(config.clock)),
-      vehicle_(config.safety, plant_config(config, timing), config.initial),
+      vehicle_(with_late_default(config.safety, timing), plant_config(config, timing), config.initial),
       imu_model_(sim::noise_by_name(config.noise), config.seed),
       participant_(common.domain, "pf-plant", service::participant_profile(config.clock)),
       health_(participant_, common.vehicle, "pf-plant"),
@@ -314,6 +322,8 @@ int PlantNode::run_realtime() {
     vehicle_now_ns_.store(timing_.stamp_ns(k));
     publish_state(k);
     step_vehicle(k);
+    // What this step's staleness check found (commands late, a cut) goes out now, not a step later.
+    publish_status(timing_.stamp_ns(k), false);
     next += period;
     const auto now = std::chrono::steady_clock::now();
     if (now > next + 10 * period) {

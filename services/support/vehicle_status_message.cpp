@@ -10,6 +10,7 @@ pf::msg::VehicleStatus to_status_message(const vehicle::VehicleStatus& s, uint32
   m.arming(static_cast<uint8_t>(s.arming));
   m.motors_on(s.motors_on);
   m.command_fresh(s.command_fresh);
+  m.commands_late(s.commands_late);
   m.armable(s.armable);
   m.commands_accepted(s.commands_accepted);
   m.commands_refused(s.commands_refused);

@@ -16,8 +16,8 @@ add_executable(pf_realtime_fault_tests realtime_fault_test.cpp)
 target_link_libraries(pf_realtime_fault_tests PRIVATE pf_realtime_stack pf_test_files GTest::gtest_main
                       nlohmann_json::nlohmann_json pf_warnings)
 add_dependencies(pf_realtime_fault_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-vehicle-ctl pf-bag)
-# Label realtime-faults, outside the default suite (tools/test --realtime-faults runs them): killing
-# or stopping a process sometimes stalls the others for ~1 s inside Fast DDS's shared-memory
-# transport (a port mutex left held), about once in 5 to 10 faults here, which fails the test's end
-# state. The tests are right to fail then; the suite must not, until that stall is fixed.
-gtest_discover_tests(pf_realtime_fault_tests PROPERTIES LABELS realtime-faults TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+# In the default suite since realtime processes carry user data over UDP (dds::participant_profile_for):
+# over shared memory a killed or stopped process left its port mutex held and stalled the others
+# ~1 s, which failed these tests' end states. Label realtime-faults selects them alone.
+gtest_discover_tests(pf_realtime_fault_tests PROPERTIES LABELS "integration;realtime-faults" TIMEOUT 300
+                     DISCOVERY_TIMEOUT 60)

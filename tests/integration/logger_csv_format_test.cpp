@@ -40,7 +40,7 @@ TEST(CsvFormat, HeadersFollowIdlOrderAndAxisNaming) {
               "vehicle_id,stamp_ns,mode,force_world_x,force_world_y,force_world_z,q_desired_w,q_desired_x,"
               "q_desired_y,q_desired_z,omega_desired_x,omega_desired_y,omega_desired_z,thrust,"
               "position_error_x,position_error_y,position_error_z,velocity_error_x,velocity_error_y,"
-              "velocity_error_z,attitude_error_x,attitude_error_y,attitude_error_z,setpoints_rejected,inputs_fresh,mode_reason,"
+              "velocity_error_z,attitude_error_x,attitude_error_y,attitude_error_z,setpoints_rejected,inputs_fresh,pose_late,mode_reason,"
               "setpoint_source,reference_position_x,reference_position_y,reference_position_z,reference_velocity_x,"
               "reference_velocity_y,reference_velocity_z,reference_yaw");
     EXPECT_EQ(join(csv_columns<pf::msg::ImuState>()),

@@ -407,6 +407,42 @@ TEST(ControllerCoreFailsafe, ImuStopsIsNoticedByCheckWithoutASample) {
   EXPECT_TRUE(f.core.arm(now));
 }
 
+// Realtime limits are wide (a loaded host delays samples); lateness is what shows a loss within
+// three frames, and only the timeout acts on it.
+TEST(ControllerCoreFailsafe, PoseLateIsFlaggedWithinThreeFramesLongBeforeTheFailsafe) {
+  Flight f;
+  f.core = controller::ControllerCore(f.profile, {.pose_timeout_s = 0.1});
+  f.core.set_arm_when_ready(true);
+  f.core.accept_setpoint(at(0, 0, 1), 0);
+  EXPECT_DOUBLE_EQ(f.core.failsafe_config().pose_late_s, 0.025);
+  f.run_for(4.0);
+  ASSERT_EQ(f.core.mode(), controller::Mode::Flying);
+  EXPECT_FALSE(f.core.pose_late());
+
+  f.feed = PoseFeed::Stopped;
+  while (!f.core.pose_late() && f.t() < 5.0) f.run_step();
+  const double late_after_s = static_cast<double>(f.now_ns - Flight::kStepNs - f.last_fresh_pose_ns) * 1e-9;
+  EXPECT_GT(late_after_s, 0.025);
+  EXPECT_LE(late_after_s, 0.027);  // the first IMU step past 2.5 frames
+  EXPECT_EQ(f.core.mode(), controller::Mode::Flying) << "late is a detection, not an action";
+  EXPECT_EQ(f.core.mode_reason(), "");
+
+  // A pose again: on time, still flying.
+  f.feed = PoseFeed::Normal;
+  while (f.core.pose_late() && f.t() < 6.0) f.run_step();
+  EXPECT_FALSE(f.core.pose_late());
+  EXPECT_EQ(f.core.mode(), controller::Mode::Flying);
+  EXPECT_LE(static_cast<double>(f.now_ns - f.last_fresh_pose_ns) * 1e-9, 0.004);
+
+  // Lost for good: late first, FAILSAFE at the timeout, and then the mode says it.
+  f.run_for(0.5);
+  f.feed = PoseFeed::Stopped;
+  while (f.core.mode() == controller::Mode::Flying && f.t() < 8.0) f.run_step();
+  EXPECT_EQ(f.core.mode(), controller::Mode::Failsafe);
+  EXPECT_NEAR(static_cast<double>(f.now_ns - Flight::kStepNs - f.last_fresh_pose_ns) * 1e-9, 0.1, 0.0021);
+  EXPECT_FALSE(f.core.pose_late());
+}
+
 TEST(ControllerCoreFailsafe, ImuLossDuringTheDescentCutsToZero) {
   Flight f;
   f.run_for(4.0);
@@ -521,6 +557,7 @@ TEST(FailsafeConfig, DefaultsResolveFromTheProfileRates) {
   const auto lab = control::load_profile("lab");
   const auto c = controller::resolve({}, lab);
   EXPECT_DOUBLE_EQ(c.pose_timeout_s, 0.025);
+  EXPECT_DOUBLE_EQ(c.pose_late_s, 0.025);
   EXPECT_DOUBLE_EQ(c.imu_timeout_s, 0.005);
   EXPECT_EQ(c.setpoint_timeout_s, 2.5);
   EXPECT_EQ(controller::ControllerCore(lab).failsafe_config().pose_timeout_s, c.pose_timeout_s);
@@ -604,4 +641,41 @@ TEST(ControllerCore, ArmedOnTheGroundAnIdenticalPoseIsNotFrozenUntilTheThrustCou
   EXPECT_GT(core.poses_frozen(), 0u);
   EXPECT_EQ(core.mode(), controller::Mode::Failsafe);
   EXPECT_TRUE(contains(core.mode_reason(), "frozen since")) << core.mode_reason();
+}
+
+// An ideal simulated hover settles where every sensor repeats: that is a still vehicle, not a
+// stuck bridge. The same pose while the IMU moves is frozen.
+TEST(ControllerCore, AStillHoverIsNotFrozenButARepeatWhileTheImuMovesIs) {
+  Flight f;
+  f.run_for(4.0);
+  ASSERT_EQ(f.core.mode(), controller::Mode::Flying);
+  const Vector3d g(0.0, 0.0, f.profile.pbc.gravity);
+  uint64_t t = f.now_ns;
+  // One pose, then five IMU samples.
+  auto step = [&](const Vector3d& p, const Quaterniond& q, const Vector3d& accel) {
+    f.core.on_pose(p, kLevel, Vector3d::Zero(), true, t, t);
+    for (int k = 0; k < 5; ++k) f.core.on_attitude(q, Vector3d::Zero(), t + ms(2 * k), accel);
+    t += ms(10);
+  };
+  const Vector3d p0(0.0, 0.0, 0.999), p1(0.0, 0.0, 1.0), p2(0.0, 0.0, 1.001), p3(0.0, 0.0, 1.002),
+      p4(0.0, 0.0, 1.003);
+  step(p0, kLevel, g);  // the IMU's first still sample differs from the flight's last one
+  for (int i = 0; i < 100; ++i) step(p1, kLevel, g);
+  EXPECT_EQ(f.core.poses_frozen(), 0u);
+  EXPECT_EQ(f.core.mode(), controller::Mode::Flying) << f.core.mode_reason();
+  // The IMU says the vehicle moves while the pose repeats: a tilt, a vertical acceleration.
+  step(p1, Quaterniond(Eigen::AngleAxisd(0.01, Vector3d::UnitX())), g);
+  step(p1, kLevel, g);
+  EXPECT_EQ(f.core.poses_frozen(), 1u);
+  step(p2, kLevel, g);
+  step(p2, kLevel, 1.1 * g);
+  step(p2, kLevel, 1.1 * g);
+  EXPECT_EQ(f.core.poses_frozen(), 2u);
+  // Without a specific force the IMU cannot say the vehicle is still: a repeat is frozen.
+  step(p3, kLevel, g);
+  step(p4, kLevel, g);
+  step(p4, kLevel, Vector3d(NAN, NAN, NAN));
+  step(p4, kLevel, Vector3d(NAN, NAN, NAN));
+  EXPECT_EQ(f.core.poses_frozen(), 3u);
+  EXPECT_EQ(f.core.mode(), controller::Mode::Flying) << f.core.mode_reason();
 }

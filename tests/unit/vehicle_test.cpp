@@ -165,6 +165,43 @@ TEST(VehicleBase, StaleCommandsCutTheMotorsThenDisarm) {
   EXPECT_EQ(v.submit(ready_command(531 * kMs), 531 * kMs), Verdict::NotArmed);
 }
 
+// Late is what a monitor sees within a few command periods; the cut still waits for the timeout.
+TEST(VehicleBase, CommandsLateIsFlaggedBeforeTheCutAndClearedByTheNextCommand) {
+  SafetyConfig c = config();
+  c.command_late_s = 0.006;
+  MockBackend v(c);
+  arm(v, 0);
+  ASSERT_EQ(v.submit(ready_command(0), 0), Verdict::Applied);
+  v.tick(6 * kMs);  // exactly the late limit: not late yet
+  EXPECT_FALSE(v.status(6 * kMs).commands_late);
+  const uint64_t version = v.status(6 * kMs).version;
+  v.tick(7 * kMs);
+  auto st = v.status(7 * kMs);
+  EXPECT_TRUE(st.commands_late);
+  EXPECT_TRUE(st.motors_on);  // detected, not acted on: the timeout is 20 ms
+  EXPECT_EQ(v.cuts, 0);
+  EXPECT_GT(st.version, version) << "a monitor publishing on change must see it at once";
+  // The next command clears it.
+  ASSERT_EQ(v.submit(ready_command(8 * kMs), 8 * kMs), Verdict::Applied);
+  EXPECT_FALSE(v.status(8 * kMs).commands_late);
+  // Late again, then cut: the cut ends the lateness (motors off is its own state).
+  v.tick(15 * kMs);
+  EXPECT_TRUE(v.status(15 * kMs).commands_late);
+  v.tick(29 * kMs);
+  st = v.status(29 * kMs);
+  EXPECT_EQ(v.cuts, 1);
+  EXPECT_FALSE(st.motors_on);
+  EXPECT_FALSE(st.commands_late);
+}
+
+TEST(VehicleBase, CommandsLateOffByDefault) {
+  MockBackend v(config());
+  arm(v, 0);
+  ASSERT_EQ(v.submit(ready_command(0), 0), Verdict::Applied);
+  v.tick(19 * kMs);
+  EXPECT_FALSE(v.status(19 * kMs).commands_late);
+}
+
 TEST(VehicleBase, ArmedWithoutCommandsTimesOutFromTheArming) {
   MockBackend v(config());
   v.submit(ready_command(0), 0);

@@ -30,22 +30,27 @@ struct FaultKind {
   Service target;
   bool kill;             // SIGKILL + restart; else SIGSTOP + SIGCONT
   double period_ms;      // of the input its loss takes away (0: nobody's input)
-  const char* detected;  // what the first sample showing the safe state is
+  const char* detected;  // what the first sample showing the loss is
+  const char* acted;     // what the first sample showing the safe-state action is
   const char* rejoined;  // what the first sample of the rejoined process is
 };
 
+constexpr const char* kPoseLate = "controller status pose_late (or FAILSAFE)";
+constexpr const char* kPoseFailsafe = "controller status FAILSAFE";
+constexpr const char* kCommandsLate = "vehicle status commands_late (or the cut)";
+constexpr const char* kCommandsCut = "vehicle status motors off, commands stale";
+constexpr const char* kSetpointStale = "controller reason 'set-point stale'";
+constexpr const char* kNothing = "none (nobody reads the logger)";
+
 const std::vector<FaultKind> kKinds = {
-    {"mocap-kill", Service::Mocap, true, 10.0, "controller status FAILSAFE", "pf/mocap/pose"},
-    {"mocap-stop", Service::Mocap, false, 10.0, "controller status FAILSAFE", "pf/mocap/pose"},
-    {"controller-kill", Service::Controller, true, 2.0, "vehicle status motors off, commands stale",
-     "pf/vehicle/command"},
-    {"controller-stop", Service::Controller, false, 2.0, "vehicle status motors off, commands stale",
-     "pf/vehicle/command"},
-    {"setpoint-kill", Service::Setpoint, true, 1000.0, "controller reason 'set-point stale'", "pf/setpoint"},
-    {"setpoint-stop", Service::Setpoint, false, 1000.0, "controller reason 'set-point stale'", "pf/setpoint"},
-    {"logger-kill", Service::Logger, true, 0.0, "none (nobody reads the logger)", "pf/health READY"},
-    {"logger-stop", Service::Logger, false, 0.0, "none (nobody reads the logger)",
-     "none (it publishes nothing new)"},
+    {"mocap-kill", Service::Mocap, true, 10.0, kPoseLate, kPoseFailsafe, "pf/mocap/pose"},
+    {"mocap-stop", Service::Mocap, false, 10.0, kPoseLate, kPoseFailsafe, "pf/mocap/pose"},
+    {"controller-kill", Service::Controller, true, 2.0, kCommandsLate, kCommandsCut, "pf/vehicle/command"},
+    {"controller-stop", Service::Controller, false, 2.0, kCommandsLate, kCommandsCut, "pf/vehicle/command"},
+    {"setpoint-kill", Service::Setpoint, true, 1000.0, kSetpointStale, kSetpointStale, "pf/setpoint"},
+    {"setpoint-stop", Service::Setpoint, false, 1000.0, kSetpointStale, kSetpointStale, "pf/setpoint"},
+    {"logger-kill", Service::Logger, true, 0.0, kNothing, kNothing, "pf/health READY"},
+    {"logger-stop", Service::Logger, false, 0.0, kNothing, kNothing, "none (it publishes nothing new)"},
 };
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
@@ -78,7 +83,8 @@ bool flying(const Snapshot& s) {
 }
 
 struct Repetition {
-  std::optional<double> detection_ms, rejoin_ms;
+  // detection: the loss is visible on DDS; action: the safe state's first step (FAILSAFE, the cut).
+  std::optional<double> detection_ms, action_ms, rejoin_ms;
   // From the last sample of the lost input this observer received before the signal: what the
   // watchdog's timeout counts from.
   std::optional<double> since_last_ms;
@@ -116,20 +122,27 @@ class Bench {
     observer_.wait_for([](const Snapshot&) { return false; }, 1.5s, alive());
     if (!flying(observer_.snapshot())) return fail(r, "not flying before the fault");
     Process& p = stack_.process(kind_.target);
-    std::shared_ptr<const Trigger> detect;
+    std::shared_ptr<const Trigger> detect, act;
     switch (kind_.target) {
       case Service::Mocap:
-        detect = observer_.probe_controller(
+        detect = observer_.probe_controller([](const pf::msg::ControllerStatus& c) {
+          return c.pose_late() || c.mode() == pf::msg::MODE_FAILSAFE;
+        });
+        act = observer_.probe_controller(
             [](const pf::msg::ControllerStatus& c) { return c.mode() == pf::msg::MODE_FAILSAFE; });
         break;
       case Service::Controller:
-        detect = observer_.probe_vehicle(
+        detect = observer_.probe_vehicle([](const pf::msg::VehicleStatus& v) {
+          return v.commands_late() || (!v.motors_on() && !v.command_fresh());
+        });
+        act = observer_.probe_vehicle(
             [](const pf::msg::VehicleStatus& v) { return !v.motors_on() && !v.command_fresh(); });
         break;
       case Service::Setpoint:
         detect = observer_.probe_controller([](const pf::msg::ControllerStatus& c) {
           return c.mode_reason().to_string().find("set-point stale") != std::string::npos;
         });
+        act = detect;
         break;
       default:
         break;
@@ -149,6 +162,9 @@ class Bench {
                          : kind_.target == Service::Controller ? before.last_command_at
                                                                : before.last_setpoint_at;
       if (last) r.since_last_ms = ms(detected - *last);
+      if (!wait_fired(act, kind_.target))
+        return fail(r, std::string("no safe-state action: no ") + kind_.acted);
+      r.action_ms = ms(*observer_.read(act).fired_at - fault_at);
     }
     // Hold the input away until its safe state is complete.
     const Seconds hold = kind_.target == Service::Logger ? 2s : 3s;
@@ -216,7 +232,7 @@ class Bench {
         break;
       case Service::Controller:
         // Cut by the vehicle's own timeout: what a vehicle loop stalled in a DDS write misses.
-        r.as_defined = *r.detection_ms <= command_timeout_ms_ + kCutSlackMs;
+        r.as_defined = *r.action_ms <= command_timeout_ms_ + kCutSlackMs;
         state << "thrust cut, disarmed; re-armed, flying";
         if (!take_off(&why)) return fail(r, why);
         break;
@@ -312,7 +328,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "pf-bench-faults: detection and rejoin times of the realtime stack when one process is killed\n"
       "(SIGKILL, then restarted) or stopped (SIGSTOP, then SIGCONT) during a hover at 1 m. Detection: from\n"
-      "the signal to the first DDS sample showing the safe state; rejoin: from the restart or SIGCONT to\n"
+      "the signal to the first DDS sample showing the loss (pose_late, commands_late); action: to the first\n"
+      "showing the safe state's first step (FAILSAFE, the cut); rejoin: from the restart or SIGCONT to\n"
       "the first sample the rejoined process publishes. Not a test: run it on an idle machine."};
   app.add_option("--repeat", repeat, "Repetitions per fault")
       ->check(CLI::PositiveNumber)
@@ -374,17 +391,19 @@ int main(int argc, char** argv) {
         reps.push_back(bench.repeat());
         ok = reps.back().ok;
         std::cerr << kind->id << " #" << reps.size() << ": detection "
-                  << cell(reps.back().detection_ms, "%.1f") << " ms, rejoin "
+                  << cell(reps.back().detection_ms, "%.1f") << " ms, action "
+                  << cell(reps.back().action_ms, "%.1f") << " ms, rejoin "
                   << cell(reps.back().rejoin_ms, "%.1f") << " ms; " << reps.back().end_state << std::endl;
       }
       bench.stop();
     }
-    std::vector<double> detection, rejoin, since_last;
+    std::vector<double> detection, action, rejoin, since_last;
     json states = json::array();
     for (const auto& r : reps) {
       failed += r.ok && r.as_defined ? 0 : 1;
       worst_stall = std::max(worst_stall, r.plant_stall_ms);
       if (r.detection_ms) detection.push_back(*r.detection_ms);
+      if (r.action_ms) action.push_back(*r.action_ms);
       if (r.since_last_ms) since_last.push_back(*r.since_last_ms);
       if (r.rejoin_ms) rejoin.push_back(*r.rejoin_ms);
       states.push_back(r.end_state);
@@ -396,7 +415,8 @@ int main(int argc, char** argv) {
       return v && kind->period_ms > 0 ? std::optional<double>(*v / kind->period_ms) : std::optional<double>();
     };
     const auto d50 = stat(detection, 0.5), dmax = stat(detection, 1.0), r50 = stat(rejoin, 0.5),
-               rmax = stat(rejoin, 1.0), l50 = stat(since_last, 0.5), lmax = stat(since_last, 1.0);
+               rmax = stat(rejoin, 1.0), l50 = stat(since_last, 0.5), lmax = stat(since_last, 1.0),
+               a50 = stat(action, 0.5), amax = stat(action, 1.0);
     auto j = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
     // The table shows the first successful repetition's end state, and how many failed.
     const auto first_ok =
@@ -410,6 +430,10 @@ int main(int argc, char** argv) {
                        {"plant_stall_max_ms", worst_stall},
                        {"lost_input_period_ms", kind->period_ms},
                        {"detected_by", kind->detected},
+                       {"action_by", kind->acted},
+                       {"action_ms", action},
+                       {"action_p50_ms", j(a50)},
+                       {"action_max_ms", j(amax)},
                        {"rejoined_by", kind->rejoined},
                        {"detection_ms", detection},
                        {"rejoin_ms", rejoin},
@@ -426,20 +450,22 @@ int main(int argc, char** argv) {
                        {"rejoin_max_ms", j(rmax)},
                        {"end_states", states}});
     char row[512];
-    std::snprintf(row, sizeof row, "%-16s %2zu  %9s %9s  %7s %7s  %9s %7s  %9s %9s  %9s  %s",
+    std::snprintf(row, sizeof row, "%-16s %2zu  %9s %9s  %7s %7s  %9s %9s  %9s %7s  %9s %9s  %9s  %s",
                   kind->id.c_str(), reps.size(), cell(d50, "%.1f").c_str(), cell(dmax, "%.1f").c_str(),
                   cell(periods(d50), "%.1f").c_str(), cell(periods(dmax), "%.1f").c_str(),
-                  cell(l50, "%.1f").c_str(), cell(periods(l50), "%.1f").c_str(), cell(r50, "%.1f").c_str(),
-                  cell(rmax, "%.1f").c_str(), cell(worst_stall, "%.0f").c_str(), end_state.c_str());
+                  cell(a50, "%.1f").c_str(), cell(amax, "%.1f").c_str(), cell(l50, "%.1f").c_str(),
+                  cell(periods(l50), "%.1f").c_str(), cell(r50, "%.1f").c_str(), cell(rmax, "%.1f").c_str(),
+                  cell(worst_stall, "%.0f").c_str(), end_state.c_str());
     rows.push_back(row);
   }
 
   // "since last": from the last sample of the lost input received before the signal, which is
   // where the watchdog's timeout starts.
-  std::printf("%-16s %2s  %9s %9s  %7s %7s  %9s %7s  %9s %9s  %9s  %s\n", "fault", "n", "detect", "detect",
-              "periods", "periods", "since", "periods", "rejoin", "rejoin", "plant", "end state");
-  std::printf("%-16s %2s  %9s %9s  %7s %7s  %9s %7s  %9s %9s  %9s\n", "", "", "p50 [ms]", "max [ms]", "p50",
-              "max", "last p50", "p50", "p50 [ms]", "max [ms]", "stall[ms]");
+  std::printf("%-16s %2s  %9s %9s  %7s %7s  %9s %9s  %9s %7s  %9s %9s  %9s  %s\n", "fault", "n", "detect",
+              "detect", "periods", "periods", "action", "action", "since", "periods", "rejoin", "rejoin",
+              "plant", "end state");
+  std::printf("%-16s %2s  %9s %9s  %7s %7s  %9s %9s  %9s %7s  %9s %9s  %9s\n", "", "", "p50 [ms]", "max [ms]",
+              "p50", "max", "p50 [ms]", "max [ms]", "last p50", "p50", "p50 [ms]", "max [ms]", "stall[ms]");
   for (const auto& r : rows) std::printf("%s\n", r.c_str());
   const json doc = {{"benchmark", "faults-realtime"},
                     {"label", label},
