@@ -90,8 +90,9 @@ bool ControllerCore::on_pose(const Eigen::Vector3d& position, const Eigen::Quate
   // rest repeats. Once the thrust clearly lifts it, a pose that does not move is frozen again.
   // Nor while the IMU (attitude, rate and specific force) has not changed either since the last
   // fresh pose: an ideal simulated hover settles on a floating-point fixed point (seen after ~20 s
-  // of a noise-free realtime hover) where every sensor repeats because nothing moves. A stuck
-  // bridge repeats while the IMU goes on changing; an IMU without specific force cannot tell.
+  // of a noise-free realtime hover) where the pose repeats and the IMU changes in its last bits
+  // only (the velocity creeps by 1e-16 m/s a step). A stuck bridge repeats while the IMU goes on
+  // changing by far more than its noise; an IMU without specific force cannot tell.
   const auto& pbc = pbc_.config();
   const bool resting = last_output_.thrust <= kRestingThrustRatio * pbc.mass_kg * pbc.gravity &&
                        position.z() <= failsafe_.ground_z_m + kRestingHeightM;
@@ -106,6 +107,9 @@ bool ControllerCore::on_pose(const Eigen::Vector3d& position, const Eigen::Quate
   pose_fresh_ns_ = now_ns;
   pose_fed_ = false;
   imu_moved_since_pose_ = false;
+  still_q_ = last_q_;
+  still_omega_ = last_omega_;
+  still_accel_ = last_accel_;
   poses_rejected_since_fresh_ = poses_frozen_since_fresh_ = 0;
   // In Failsafe the pose that could not be trusted a moment ago does not steer the descent.
   if (mode_ == Mode::Failsafe) return false;
@@ -128,7 +132,9 @@ std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(
   }
   imu_fresh_ns_ = now_ns;
   const bool has_accel = accel_body && accel_body->allFinite();
-  if (!has_accel || q.coeffs() != last_q_.coeffs() || omega_body != last_omega_ || *accel_body != last_accel_)
+  // Against the sample the last fresh pose came with, so a slow drift adds up.
+  if (!has_accel || q.angularDistance(still_q_) > kStillTolerance ||
+      (omega_body - still_omega_).norm() > kStillTolerance || (*accel_body - still_accel_).norm() > kStillTolerance)
     imu_moved_since_pose_ = true;
   last_q_ = q;
   last_omega_ = omega_body;

@@ -126,8 +126,14 @@ class ControllerCore {
   Eigen::Quaterniond last_q_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d last_omega_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_accel_ = Eigen::Vector3d::Zero();
-  // The IMU reported a different attitude, rate or specific force since the last fresh pose, or
-  // gave no specific force (then a repeat is judged on the pose alone).
+  // The IMU sample the last fresh pose came with, and how far from it (rad, rad/s, m/s^2) still
+  // counts as not moving: rounding, far below any real IMU's noise (1e-3 m/s^2 and more).
+  Eigen::Quaterniond still_q_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d still_omega_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d still_accel_ = Eigen::Vector3d::Zero();
+  static constexpr double kStillTolerance = 1e-9;
+  // The IMU's attitude, rate or specific force moved away from the still_ sample since the last
+  // fresh pose, or it gave no specific force (then a repeat is judged on the pose alone).
   bool imu_moved_since_pose_ = true;
 
   // Vertical dead reckoning from the last fresh pose with the accelerations commanded since.

@@ -660,7 +660,8 @@ TEST(ControllerCore, AStillHoverIsNotFrozenButARepeatWhileTheImuMovesIs) {
   const Vector3d p0(0.0, 0.0, 0.999), p1(0.0, 0.0, 1.0), p2(0.0, 0.0, 1.001), p3(0.0, 0.0, 1.002),
       p4(0.0, 0.0, 1.003);
   step(p0, kLevel, g);  // the IMU's first still sample differs from the flight's last one
-  for (int i = 0; i < 100; ++i) step(p1, kLevel, g);
+  // The fixed point of a noise-free simulation: the specific force changes in its last bits only.
+  for (int i = 0; i < 100; ++i) step(p1, kLevel, g + Vector3d(0, 0, 1e-14 * (i % 3)));
   EXPECT_EQ(f.core.poses_frozen(), 0u);
   EXPECT_EQ(f.core.mode(), controller::Mode::Flying) << f.core.mode_reason();
   // The IMU says the vehicle moves while the pose repeats: a tilt, a vertical acceleration.
