@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <unistd.h>
 
 #include "control/pbc_config.hpp"
@@ -96,25 +97,31 @@ void ControllerCoreLabStep(benchmark::State& state) {
 BENCHMARK(ControllerCoreLabStep);
 
 // One plant step of the lab profile (2 ms): saturation, ground, RK4 in `substeps` pieces,
-// divergence check. Thrust and torque dither around the hover (zero mean), so it stays airborne
-// and moving however many iterations run.
+// divergence check. Thrust and torque dither around the hover so the state keeps changing; the
+// plant starts afresh every 4096 steps (outside the timing) so it never drifts out of its envelope.
 void PlantStep(benchmark::State& state) {
   pf::sim::PlantConfig config;
   config.vehicle = {lab().pbc.mass_kg, lab().pbc.gravity, lab().pbc.inertia_diag};
   config.substeps = static_cast<uint32_t>(state.range(0));
   pf::sim::RigidBodyState initial;
   initial.position = Vector3d(0, 0, 1);
-  pf::sim::Plant plant(config, initial);
+  std::optional<pf::sim::Plant> plant;
+  plant.emplace(config, initial);
   const double weight = config.vehicle.mass_kg * config.vehicle.gravity;
   std::size_t i = 0;
   for (auto _ : state) {
+    if (i % 4096 == 4095) {
+      state.PauseTiming();
+      if (plant->diverged()) state.SkipWithError(("the plant diverged: " + plant->divergence_reason()).c_str());
+      plant.emplace(config, initial);
+      state.ResumeTiming();
+    }
     pf::sim::ActuatorInput input;
-    input.thrust = weight * (1.0 + 1e-4 * (static_cast<double>(i % 7) - 3.0));
-    input.torque_body = Vector3d(1e-6 * (static_cast<double>(i % 5) - 2.0), 0, 0);
-    benchmark::DoNotOptimize(plant.step(input, 0.002));
+    input.thrust = weight * (1.0 + 1e-3 * (static_cast<double>(i % 7) - 3.0));
+    input.torque_body = Vector3d(1e-5 * (static_cast<double>(i % 5) - 2.0), 0, 0);
+    benchmark::DoNotOptimize(plant->step(input, 0.002));
     ++i;
   }
-  if (plant.diverged()) state.SkipWithError("the plant diverged");
 }
 BENCHMARK(PlantStep)->Arg(1)->Arg(4);
 
