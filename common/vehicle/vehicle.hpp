@@ -36,7 +36,7 @@ struct ActuatorSetpoint {
 };
 
 struct SafetyConfig {
-  double command_timeout_s = 0.05;    // an accepted command older than this: motors cut
+  double command_timeout_s = 0.05;  // an accepted command older than this: motors cut
   // Armed with the motors on and the last accepted command older than this: `commands_late` in
   // the status, at once, while the cut still waits for command_timeout_s. Detection within a few
   // command periods without cutting on every scheduling hiccup of a loaded host. 0: off.
@@ -69,9 +69,9 @@ struct VehicleStatus {
   uint64_t deadline_misses = 0;
   uint64_t stale_cuts = 0;
   std::string last_control_sender;
-  std::string reason;    // the latest refusal, cut or state change
+  std::string reason;       // the latest refusal, cut or state change
   std::string not_armable;  // while not armed: why an ARM now would be refused ("" if it would not)
-  uint64_t version = 0;  // grows on every change of arming, motors_on, commands_late or reason
+  uint64_t version = 0;     // grows on every change of arming, motors_on, commands_late or reason
 };
 
 class Vehicle {

@@ -134,7 +134,8 @@ std::optional<control::AttitudeLoopOutput> ControllerCore::on_attitude(
   const bool has_accel = accel_body && accel_body->allFinite();
   // Against the sample the last fresh pose came with, so a slow drift adds up.
   if (!has_accel || q.angularDistance(still_q_) > kStillTolerance ||
-      (omega_body - still_omega_).norm() > kStillTolerance || (*accel_body - still_accel_).norm() > kStillTolerance)
+      (omega_body - still_omega_).norm() > kStillTolerance ||
+      (*accel_body - still_accel_).norm() > kStillTolerance)
     imu_moved_since_pose_ = true;
   last_q_ = q;
   last_omega_ = omega_body;

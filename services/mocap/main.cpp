@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
         config.rate_hz > 0 ? config.rate_hz : pf::control::load_profile(config.profile).position_rate_hz;
     const auto period = pf::sim::LoopTiming::from_rates(hz, hz).attitude_period_ns;
 
-    pf::dds::Participant participant(common.domain, "pf-mocap", pf::service::participant_profile(config.clock));
+    pf::dds::Participant participant(common.domain, "pf-mocap",
+                                     pf::service::participant_profile(config.clock));
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-mocap");
     pf::mocap::DdsPoseSink sink(participant, pf::service::qos_set(config.clock));
     auto backend = pf::mocap::make_backend(config, participant, health, common.vehicle, period);

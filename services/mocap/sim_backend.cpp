@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "support/lockstep_ack.hpp"
 #include "support/clock_qos.hpp"
+#include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
 
 namespace pf::mocap {
@@ -22,8 +22,7 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
       dropout_rng_(sim::stream_seed(config.sim.seed, kDropoutStream)),
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
                                            {"stop", "freeze", "untracked"})) {
-  const auto qos =
-      service::qos_set(config_.clock);
+  const auto qos = service::qos_set(config_.clock);
   truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
       dds::kSimTruth,
       [this](const pf::msg::SimTruth& t) {

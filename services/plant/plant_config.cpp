@@ -7,7 +7,8 @@
 namespace pf::plant {
 namespace {
 
-std::vector<std::string> read_names(const config::Node& n, const std::string& key, std::vector<std::string> fallback) {
+std::vector<std::string> read_names(const config::Node& n, const std::string& key,
+                                    std::vector<std::string> fallback) {
   if (!n.has(key)) return fallback;
   const config::Node list = n.child(key);
   if (!list.is_sequence()) list.fail("expected a list of names");
@@ -22,8 +23,8 @@ PlantConfig load_plant_config(const std::string& path) {
   PlantConfig c;
   if (path.empty()) return c;
   const config::Node root = config::Node::load_file(path);
-  root.require_keys_within({"clock", "profile", "rates", "plant_substeps", "duration_s", "vehicle", "actuator_limits",
-                            "initial", "noise", "seed", "lockstep", "ground", "safety",
+  root.require_keys_within({"clock", "profile", "rates", "plant_substeps", "duration_s", "vehicle",
+                            "actuator_limits", "initial", "noise", "seed", "lockstep", "ground", "safety",
                             "status_period_s"});
   std::string clock = service::to_string(c.clock);
   root.read_choice("clock", clock, {"lockstep", "realtime"});

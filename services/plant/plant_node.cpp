@@ -137,8 +137,10 @@ Eigen::Vector3d PlantNode::specific_force_body(uint64_t step, const sim::RigidBo
   // minus gravity. Unlike thrust / m it sees the ground: +g at rest, a spike at touchdown.
   const Eigen::Vector3d gravity_up(0.0, 0.0, config_.vehicle.gravity);
   Eigen::Vector3d world = gravity_up;
-  if (previous_velocity_ && step > 0) world += (state.velocity - *previous_velocity_) / timing_.attitude_period_s();
-  else if (!vehicle_.plant().on_ground()) world = state.orientation * sim::specific_force_body(vehicle_.plant().applied(), config_.vehicle);
+  if (previous_velocity_ && step > 0)
+    world += (state.velocity - *previous_velocity_) / timing_.attitude_period_s();
+  else if (!vehicle_.plant().on_ground())
+    world = state.orientation * sim::specific_force_body(vehicle_.plant().applied(), config_.vehicle);
   previous_velocity_ = state.velocity;
   return state.orientation.conjugate() * world;
 }

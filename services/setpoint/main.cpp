@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
     config.node.fault = fault;
     // Parse the mission before touching DDS: a bad file is refused before anything flies.
     pf::setpoint::MissionSource source(pf::mission::load_mission(config.mission));
-    pf::dds::Participant participant(common.domain, "pf-setpoint", pf::service::participant_profile(config.node.clock));
+    pf::dds::Participant participant(common.domain, "pf-setpoint",
+                                     pf::service::participant_profile(config.node.clock));
     pf::dds::HealthPublisher health(participant, common.vehicle, "pf-setpoint");
     pf::setpoint::SetpointNode node(participant, common.vehicle, source, config.node);
     pf::service::CloseParticipantFirst close_first(participant);

@@ -4,8 +4,8 @@
 
 #include <optional>
 
-#include "support/lockstep_ack.hpp"
 #include "support/clock_qos.hpp"
+#include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
 
 namespace pf::setpoint {
@@ -17,9 +17,8 @@ SetpointNode::SetpointNode(dds::Participant& participant, uint32_t vehicle, Setp
       config_(config),
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
                                            {"stop"})) {
-  writer_ = participant.make_writer<pf::msg::SetpointPubSubType>(
-      dds::kSetpoint,
-      service::qos_set(config_.clock));
+  writer_ =
+      participant.make_writer<pf::msg::SetpointPubSubType>(dds::kSetpoint, service::qos_set(config_.clock));
   if (config_.clock == service::ClockMode::Lockstep) {
     ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
     clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(

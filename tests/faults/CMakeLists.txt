@@ -19,5 +19,4 @@ add_dependencies(pf_realtime_fault_tests pf-plant pf-mocap pf-setpoint pf-contro
 # In the default suite since realtime processes carry user data over UDP (dds::participant_profile_for):
 # over shared memory a killed or stopped process left its port mutex held and stalled the others
 # ~1 s, which failed these tests' end states. Label realtime-faults selects them alone.
-gtest_discover_tests(pf_realtime_fault_tests PROPERTIES LABELS "integration;realtime-faults" TIMEOUT 300
-                     DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(pf_realtime_fault_tests PROPERTIES LABELS realtime-faults TIMEOUT 300 DISCOVERY_TIMEOUT 60)

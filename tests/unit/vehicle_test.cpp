@@ -74,7 +74,8 @@ TEST(VehicleBase, ArmRefusedWithStaleCommandsSaysHowOld) {
   EXPECT_NE(r.reason.find("stale"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("0.530 s"), std::string::npos) << r.reason;
   EXPECT_FALSE(v.status(530 * kMs).armable);
-  EXPECT_NE(v.status(530 * kMs).not_armable.find("stale"), std::string::npos) << "the status says why, before any ARM";
+  EXPECT_NE(v.status(530 * kMs).not_armable.find("stale"), std::string::npos)
+      << "the status says why, before any ARM";
 }
 
 TEST(VehicleBase, ArmRefusedWhileTheControllerIsNotReady) {

@@ -1,13 +1,13 @@
 // pf-bench-core: per-call cost of the steady-state loops, from Google Benchmark. Inputs change a
 // little every iteration so that no result can be computed once and reused.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <array>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
-#include <unistd.h>
 
 #include "control/pbc_config.hpp"
 #include "control/pbc_controller.hpp"
@@ -112,7 +112,8 @@ void PlantStep(benchmark::State& state) {
   for (auto _ : state) {
     if (i % 4096 == 4095) {
       state.PauseTiming();
-      if (plant->diverged()) state.SkipWithError(("the plant diverged: " + plant->divergence_reason()).c_str());
+      if (plant->diverged())
+        state.SkipWithError(("the plant diverged: " + plant->divergence_reason()).c_str());
       plant.emplace(config, initial);
       state.ResumeTiming();
     }
@@ -130,8 +131,8 @@ BENCHMARK(PlantStep)->Arg(1)->Arg(4);
 // compressed and written to a file in the temporary directory as they fill.
 void McapWrite(benchmark::State& state) {
   const auto compression = static_cast<pf::mcap::Compression>(state.range(0));
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("pf-bench-core-" + std::to_string(::getpid()) + "-" + std::to_string(state.range(0)) + ".mcap");
+  const auto path = std::filesystem::temp_directory_path() / ("pf-bench-core-" + std::to_string(::getpid()) +
+                                                              "-" + std::to_string(state.range(0)) + ".mcap");
   pf::mcap::Writer writer;
   writer.open(path, {.compression = compression});
   const uint16_t schema = writer.add_schema("pf::msg::SimTruth", "ros2idl", "struct SimTruth {};");
@@ -142,7 +143,8 @@ void McapWrite(benchmark::State& state) {
   for (auto _ : state) {
     // A changing stamp and step, as in a flight; the rest compresses like real doubles would not,
     // so the payload varies too.
-    for (std::size_t k = 0; k < message.size(); k += 8) message[k] = static_cast<std::byte>(sequence * 31 + k);
+    for (std::size_t k = 0; k < message.size(); k += 8)
+      message[k] = static_cast<std::byte>(sequence * 31 + k);
     writer.write(channel, sequence++, t, t, message.data(), message.size());
     t += 2'000'000;
   }
