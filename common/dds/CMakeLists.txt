@@ -19,6 +19,7 @@ target_compile_definitions(pf_dds PRIVATE
 
 add_library(pf_app STATIC
   guarded_main.cpp
+  realtime_scheduling.cpp
   health.cpp
   logging.cpp
   options.cpp)

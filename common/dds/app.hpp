@@ -43,6 +43,8 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 
 // Replaces spdlog's default logger by one that writes to stderr with `process_name` in every
 // line, and forwards Fast DDS's own log into it. Throws std::invalid_argument on an unknown level.
+// Then applies the real-time scheduling the launcher asked for (realtime_scheduling.hpp); a
+// malformed request throws std::invalid_argument.
 void setup_logging(const std::string& process_name, const std::string& level);
 
 // Installs the StopSignal handlers, runs `body` and returns its exit code. Any exception is

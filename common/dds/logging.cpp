@@ -6,6 +6,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "dds/realtime_scheduling.hpp"
 #include "dds/app.hpp"
 #include "dds/shm_startup_warning.hpp"
 
@@ -64,6 +65,9 @@ void setup_logging(const std::string& process_name, const std::string& level) {
     Log::RegisterConsumer(std::make_unique<SpdlogConsumer>(logger));
     // Fast DDS info messages exist only in its debug builds; warnings are worth seeing always.
     Log::SetVerbosity(spd_level <= spdlog::level::debug ? Log::Kind::Info : Log::Kind::Warning);
+    // Every service calls this first, before it creates a participant: the moment at which the
+    // policy still reaches every thread.
+    apply_realtime(realtime_request_from_env());
 }
 
 }  // namespace pf::dds

@@ -90,6 +90,10 @@ ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle,
                                                                               [this, mine](const auto& m) {
                                                                                 if (mine(m)) events_.push(m);
                                                                               });
+    sensor_ack_reader_ = participant.make_reader<pf::msg::LockstepAckPubSubType>(
+        dds::kLockstepAck, [this, mine](const pf::msg::LockstepAck& a) {
+          if (mine(a) && a.node().to_string() != service::kControllerPeer) events_.push(a);
+        });
   }
   const auto& f = core_.failsafe_config();
   spdlog::info(
@@ -261,15 +265,56 @@ void ControllerNode::handle_control(const pf::msg::VehicleControl& c, uint64_t n
   on_mode_change(now_ns);
 }
 
+bool ControllerNode::inputs_held(uint64_t poses_due, uint64_t setpoints_due, uint64_t imu_due) const {
+  return poses_received_ >= poses_due && setpoints_received_ >= setpoints_due && imu_received_ >= imu_due;
+}
+
 bool ControllerNode::try_answer_control() {
   const auto& clock = *pending_control_;
   // Inputs of this step: exactly as many poses, set-points and IMU samples as the sensors and
-  // the plant reported having published.
-  if (poses_received_ < clock.mocap_count() || setpoints_received_ < clock.setpoint_count() ||
-      imu_received_ < clock.imu_count()) {
-    return false;
+  // the plant reported having published; at a sensing step the sensors' acks of it say so.
+  uint64_t poses_due = clock.mocap_count(), setpoints_due = clock.setpoint_count();
+  if (clock.phase() == pf::msg::PHASE_SENSE) {
+    for (const auto& name : clock.asked()) {
+      const std::string sensor = name.to_string();
+      if (!sensor_acks_.answered(sensor, clock.step())) return false;
+      if (sensor == service::kMocapPeer) poses_due = sensor_acks_.published(sensor);
+      if (sensor == service::kSetpointPeer) setpoints_due = sensor_acks_.published(sensor);
+    }
   }
-  const uint64_t now = clock.stamp_ns();
+  if (!inputs_held(poses_due, setpoints_due, clock.imu_count())) return false;
+  const uint64_t step = clock.step(), now = clock.stamp_ns();
+  pending_control_.reset();
+  answer_step(step, now);
+  return true;
+}
+
+bool ControllerNode::try_answer_quiet() {
+  // A step without a clock: the plant's lookahead found no sensor that can publish at it. The
+  // sensors' acks are here too, so the same judgement can be made here; where this copy of them
+  // is behind, it errs towards "a sensor may publish" and waits for the clock or the next ack.
+  if (!lockstep_sensors_ || pending_imu_.empty()) return false;
+  while (!pending_imu_.empty() && last_answered_step_ && pending_imu_.front().seq() <= *last_answered_step_)
+    pending_imu_.pop_front();
+  if (pending_imu_.empty()) return false;
+  const pf::msg::ImuState& imu = pending_imu_.front();
+  for (const auto& sensor : *lockstep_sensors_) {
+    // An ack of this very step can overtake the IMU sample: then the step is a sensing step and
+    // its clock is on the way. The judgement below is about the acks of earlier steps only.
+    if (sensor_acks_.answered(sensor, imu.seq())) return false;
+  }
+  if (sensor_acks_.sense_due(*lockstep_sensors_, imu.stamp_ns())) return false;
+  uint64_t poses_due = 0, setpoints_due = 0;
+  for (const auto& sensor : *lockstep_sensors_) {
+    if (sensor == service::kMocapPeer) poses_due = sensor_acks_.published(sensor);
+    if (sensor == service::kSetpointPeer) setpoints_due = sensor_acks_.published(sensor);
+  }
+  if (!inputs_held(poses_due, setpoints_due, 0)) return false;
+  answer_step(imu.seq(), imu.stamp_ns());
+  return true;
+}
+
+void ControllerNode::answer_step(uint64_t step, uint64_t now) {
   for (const auto& s : pending_setpoints_) handle_setpoint(s, now);
   pending_setpoints_.clear();
   for (const auto& p : pending_poses_) handle_pose(p, now);
@@ -286,10 +331,8 @@ bool ControllerNode::try_answer_control() {
     publish_status(*status_due_stamp_, now);
     status_due_stamp_.reset();
   }
-  if (!sent) service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, clock.step(), commands_sent_);
-  last_answered_step_ = clock.step();
-  pending_control_.reset();
-  return true;
+  if (!sent) service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, step, commands_sent_);
+  last_answered_step_ = step;
 }
 
 int ControllerNode::run() {
@@ -331,6 +374,9 @@ int ControllerNode::run() {
       // Lockstep: simulated time of the last step answered; an operator's ARM is not part of
       // the deterministic schedule anyway.
       handle_control(*control, lockstep_ ? (last_command_ ? last_command_->stamp_ns() : 0) : now);
+    } else if (auto* ack = std::get_if<pf::msg::LockstepAck>(&*event)) {
+      sensor_acks_.record(ack->node().to_string(),
+                          {ack->step(), ack->published_count(), ack->next_publish_ns()});
     } else {
       const auto& clock = std::get<pf::msg::LockstepClock>(*event);
       if (clock.phase() == pf::msg::PHASE_END) {
@@ -338,19 +384,34 @@ int ControllerNode::run() {
                      commands_sent_, core_.setpoints_rejected());
         return 0;
       }
-      if (clock.phase() != pf::msg::PHASE_CONTROL) continue;
-      if (last_answered_step_ == clock.step()) {
+      if (!clock.lookahead()) {
+        lockstep_sensors_.reset();  // every step has a clock: answer clocks only
+      } else if (!lockstep_sensors_) {
+        lockstep_sensors_.emplace();  // the same list all run long
+        for (const auto& name : clock.sensors()) lockstep_sensors_->push_back(name.to_string());
+      }
+      // A progress sample is answered by nobody, but it may be what makes a waiting IMU answerable.
+      const bool answerable =
+          clock.phase() == pf::msg::PHASE_CONTROL || clock.phase() == pf::msg::PHASE_SENSE;
+      if (!answerable || (last_answered_step_ && clock.step() < *last_answered_step_)) {
+        // nothing to answer; an old clock repeated
+      } else if (last_answered_step_ == clock.step()) {
         // The plant re-sent the phase: answer again, the same way.
         if (last_command_ && last_command_->state_stamp_ns() == clock.stamp_ns()) {
           command_writer_.write(*last_command_);
         } else {
           service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, clock.step(), commands_sent_);
         }
-        continue;
+      } else {
+        pending_control_ = clock;
       }
-      pending_control_ = clock;
     }
-    if (lockstep_ && pending_control_) try_answer_control();
+    if (lockstep_) {
+      if (pending_control_)
+        try_answer_control();
+      else
+        try_answer_quiet();
+    }
   }
   return 0;
 }

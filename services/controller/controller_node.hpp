@@ -10,6 +10,7 @@
 #include "controller/controller_core.hpp"
 #include "controller/setpoint_mux.hpp"
 #include "dds/app.hpp"
+#include "lockstep/ack_ledger.hpp"
 #include "support/clock_mode.hpp"
 #include "support/event_queue.hpp"
 #include "support/fault.hpp"
@@ -37,7 +38,7 @@ class ControllerNode {
 
  private:
   using Event = std::variant<pf::msg::MocapPose, pf::msg::ImuState, pf::msg::Setpoint, pf::msg::LockstepClock,
-                             pf::msg::VehicleControl>;
+                             pf::msg::LockstepAck, pf::msg::VehicleControl>;
   void handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns);
   void handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns);
   // Returns whether a command was sent.
@@ -49,6 +50,9 @@ class ControllerNode {
   // Forwards the mux's set-point to the core when it has news (a sample of the owner, a slew step).
   void apply_setpoint_mux(uint64_t now_ns);
   bool try_answer_control();
+  bool try_answer_quiet();
+  void answer_step(uint64_t step, uint64_t now_ns);
+  bool inputs_held(uint64_t poses_due, uint64_t setpoints_due, uint64_t imu_due) const;
 
   uint32_t vehicle_;
   ControllerNodeConfig config_;
@@ -67,6 +71,12 @@ class ControllerNode {
   dds::Reader<pf::msg::ImuState> imu_reader_;
   dds::Reader<pf::msg::Setpoint> setpoint_reader_;
   dds::Reader<pf::msg::LockstepClock> clock_reader_;
+  // Lockstep: the sensors' acks, which say how many inputs a sensing step holds.
+  dds::Reader<pf::msg::LockstepAck> sensor_ack_reader_;
+  lockstep::AckLedger sensor_acks_;
+  // The plant's lockstep sensors, from its clock; unset until then or when the plant runs without
+  // lookahead (then only clocks are answered).
+  std::optional<std::vector<std::string>> lockstep_sensors_;
   dds::Reader<pf::msg::VehicleControl> control_reader_;
 
   // Lockstep: inputs held until the control phase that they belong to.

@@ -10,6 +10,7 @@ vars:
   noise: none        # none = ideal measurements; paper = the paper's uniform noise
   seed: "1"
   duration: "25"
+  lookahead: "on"    # off: a sensing round at every step (for tools/bench-stack's comparison)
 processes:
   - name: logger
     exec: pf-logger
@@ -32,4 +33,4 @@ processes:
     required: true
     args: ["--clock", "lockstep", "--profile", "${profile}", "--noise", "${noise}", "--seed", "${seed}",
            "--duration", "${duration}", "--wait-for", "pf-controller,pf-mocap,pf-setpoint,pf-logger",
-           "--end-ack-from", "logger"]
+           "--end-ack-from", "logger", "--lookahead", "${lookahead}"]

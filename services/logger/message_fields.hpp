@@ -153,6 +153,9 @@ void visit_fields(const pf::msg::LockstepClock& m, V& v) {
     v("imu_count", m.imu_count());
     v("command_count", m.command_count());
     v("status_count", m.status_count());
+    v("sensors", m.sensors());
+    v("asked", m.asked());
+    v("lookahead", m.lookahead());
 }
 
 template <class V>
@@ -161,6 +164,7 @@ void visit_fields(const pf::msg::LockstepAck& m, V& v) {
     v("node", m.node());
     v("step", m.step());
     v("published_count", m.published_count());
+    v("next_publish_ns", m.next_publish_ns());
 }
 
 }  // namespace pf::logger

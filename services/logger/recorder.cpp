@@ -270,7 +270,10 @@ void Recorder::advance_progress() {
 
 void Recorder::on_clock(const pf::msg::LockstepClock& clock) {
     if (clock.vehicle_id() != options_.vehicle) return;
-    if (clock.phase() == pf::msg::PHASE_CONTROL) {
+    // A sensing step's clock counts what the sensors had published before it: a step behind at
+    // worst, which only makes the progress acks conservative.
+    if (clock.phase() == pf::msg::PHASE_CONTROL || clock.phase() == pf::msg::PHASE_SENSE ||
+        clock.phase() == pf::msg::PHASE_PROGRESS) {
         queue_progress(clock);
         return;
     }

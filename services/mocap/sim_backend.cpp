@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "lockstep/lookahead.hpp"
 #include "support/clock_qos.hpp"
 #include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
@@ -38,8 +39,12 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
   }
 }
 
-void SimBackend::ack(uint64_t step, uint64_t published) {
-  service::send_ack(ack_writer_, vehicle_, service::kMocapPeer, step, published);
+void SimBackend::ack(uint64_t step, uint64_t stamp_ns, uint64_t published) {
+  // A pose goes out when the truth of a frame time arrives latency_s later (on_truth): the next
+  // one, whatever dropouts and faults make of it, no earlier than the next such arrival.
+  const uint64_t latency_ns = static_cast<uint64_t>(std::llround(config_.sim.latency_s * 1e9));
+  service::send_ack(ack_writer_, vehicle_, service::kMocapPeer, step, published,
+                    lockstep::next_on_grid(stamp_ns, period_ns_, latency_ns));
 }
 
 void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
@@ -90,7 +95,9 @@ int SimBackend::run(PoseSink& sink) {
   const bool lockstep = config_.clock == service::ClockMode::Lockstep;
   constexpr uint64_t kNone = UINT64_MAX;
   uint64_t pending_sense = kNone;  // a sensing phase whose truth sample has not arrived yet
+  uint64_t pending_stamp = 0;
   uint64_t acked_step = UINT64_MAX;
+  uint64_t acked_stamp = 0;
   while (!dds::StopSignal::requested()) {
     auto event = events_.pop(std::chrono::milliseconds(200));
     if (!event) continue;
@@ -102,16 +109,18 @@ int SimBackend::run(PoseSink& sink) {
         spdlog::info("lockstep run ended at step {}: {} poses published", clock.step(), sink.published());
         return 0;
       }
-      if (clock.phase() != pf::msg::PHASE_SENSE) continue;
+      if (clock.phase() != pf::msg::PHASE_SENSE || !service::asked(clock, service::kMocapPeer)) continue;
       if (clock.step() == acked_step) {
-        ack(acked_step, sink.published());  // the plant re-sent: answer again
+        ack(acked_step, acked_stamp, sink.published());  // the plant re-sent: answer again
         continue;
       }
       pending_sense = clock.step();
+      pending_stamp = clock.stamp_ns();
     }
     if (lockstep && pending_sense != kNone && last_truth_step_ == pending_sense) {
       acked_step = pending_sense;
-      ack(acked_step, sink.published());
+      acked_stamp = pending_stamp;
+      ack(acked_step, acked_stamp, sink.published());
       pending_sense = kNone;
     }
   }

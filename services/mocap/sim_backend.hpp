@@ -23,7 +23,7 @@ class SimBackend final : public MocapBackend {
  private:
   using Event = std::variant<pf::msg::SimTruth, pf::msg::LockstepClock>;
   void on_truth(const pf::msg::SimTruth& truth, PoseSink& sink);
-  void ack(uint64_t step, uint64_t published);
+  void ack(uint64_t step, uint64_t stamp_ns, uint64_t published);
 
   MocapConfig config_;
   uint32_t vehicle_;

@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
   pf::dds::CommonOptions common;
   CLI::App app{
       "pf-plant: simulated quadrotor (AR.Drone 2 parameters, RK4, zero-order hold on commands).\n"
-      "  reads:  pf/vehicle/command (ActuatorCommand), pf/vehicle/control (ARM/DISARM/KILL), pf/lockstep/ack,\n"
+      "  reads:  pf/vehicle/command (ActuatorCommand), pf/vehicle/control (ARM/DISARM/KILL), "
+      "pf/lockstep/ack,\n"
       "          pf/health\n"
       "  writes: pf/vehicle/imu (ImuState), pf/vehicle/status, pf/sim/truth (SimTruth), pf/lockstep/clock,\n"
       "          pf/health\n"
@@ -24,18 +25,24 @@ int main(int argc, char** argv) {
       "In realtime mode it steps on the wall clock and never waits; arm it with pf-vehicle-ctl arm.",
       "pf-plant"};
   pf::dds::add_common_options(app, common);
-  std::string clock, profile, noise, wait_for, end_ack_from, fault;
+  std::string clock, profile, noise, wait_for, end_ack_from, fault, lookahead;
   std::optional<double> duration, attitude_rate;
   std::optional<uint64_t> seed;
   app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
-  app.add_option("--profile", profile, "Controller profile whose rates the plant steps at (paper, lab, FILE)");
+  app.add_option("--profile", profile,
+                 "Controller profile whose rates the plant steps at (paper, lab, FILE)");
   app.add_option("--attitude-rate", attitude_rate, "Step rate [Hz] (overrides the profile)");
   app.add_option("--noise", noise, "IMU noise: none | paper")->check(CLI::IsMember({"none", "paper"}));
   app.add_option("--seed", seed, "Noise seed");
   app.add_option("--duration", duration, "Simulated duration [s]; realtime: 0 = until stopped");
   app.add_option("--wait-for", wait_for, "Lockstep: comma-separated nodes that must be READY before t = 0");
-  app.add_option("--end-ack-from", end_ack_from, "Lockstep: comma-separated nodes that must confirm the end (e.g. logger); the run also "
+  app.add_option("--end-ack-from", end_ack_from,
+                 "Lockstep: comma-separated nodes that must confirm the end (e.g. logger); the run also "
                  "stays within lockstep.recorder_window_steps of their progress acks");
+  app.add_option("--lookahead", lookahead,
+                 "Lockstep: on = no sensing round where no sensor can publish (the default), off = one at "
+                 "every step (overrides the config)")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--fault", fault, "Lockstep fault injection: imu-stop@SECONDS (the IMU stream stops then)");
   CLI11_PARSE(app, argc, argv);
 
@@ -48,16 +55,19 @@ int main(int argc, char** argv) {
     if (seed) config.seed = *seed;
     if (duration) config.duration_s = *duration;
     if (!fault.empty()) config.fault = fault;
+    if (!lookahead.empty()) config.lookahead = lookahead == "on";
     auto split = [](const std::string& s) {
       std::vector<std::string> out;
       std::stringstream in(s);
-      for (std::string item; std::getline(in, item, ',');) if (!item.empty()) out.push_back(item);
+      for (std::string item; std::getline(in, item, ',');)
+        if (!item.empty()) out.push_back(item);
       return out;
     };
     if (!wait_for.empty()) config.wait_for = split(wait_for);
     if (!end_ack_from.empty()) config.end_ack_from = split(end_ack_from);
     const auto rates = pf::control::load_profile(config.profile);
-    const double att = attitude_rate.value_or(config.attitude_rate_hz > 0 ? config.attitude_rate_hz : rates.attitude_rate_hz);
+    const double att = attitude_rate.value_or(config.attitude_rate_hz > 0 ? config.attitude_rate_hz
+                                                                          : rates.attitude_rate_hz);
     const double pos = config.position_rate_hz > 0 ? config.position_rate_hz : rates.position_rate_hz;
     const auto timing = pf::sim::LoopTiming::from_rates(att, std::min(pos, att), config.plant_substeps);
     pf::plant::PlantNode node(config, common, timing);

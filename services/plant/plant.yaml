@@ -10,7 +10,8 @@ initial: {position: [0, 0, 0], rpy_deg: [0, 0, 0]}
 noise: none                  # IMU noise (the paper's +-5 % on orientation and body rate)
 seed: 1
 lockstep:
-  sensors: [mocap, setpoint]             # peers that acknowledge every sensing phase
+  sensors: [mocap, setpoint]             # peers asked to sample (and ack) where their lookahead allows
+  lookahead: true                        # skip the sensing phase where no sensor's lookahead allows a sample
   wait_for: [pf-controller, pf-mocap, pf-setpoint]
   end_ack_from: []                       # e.g. [logger]: it confirms the END once it holds everything
   recorder_window_steps: 128             # never run further ahead of end_ack_from's progress acks (0: off)

@@ -85,9 +85,16 @@ PlantConfig load_plant_config(const std::string& path) {
   if (root.has("lockstep")) {
     const auto l = root.child("lockstep");
     l.require_keys_within({"sensors", "wait_for", "end_ack_from", "recorder_window_steps", "start_timeout_s",
-                           "step_timeout_s", "arm_at_start"});
+                           "step_timeout_s", "arm_at_start", "lookahead"});
     l.read("arm_at_start", c.arm_at_start);
+    l.read("lookahead", c.lookahead);
     c.lockstep_sensors = read_names(l, "sensors", c.lockstep_sensors);
+    // The clock names the asked sensors in a bounded IDL sequence.
+    if (c.lockstep_sensors.size() > 8) l.child("sensors").fail("at most 8 sensors");
+    for (const auto& name : c.lockstep_sensors) {
+      if (name.empty() || name.size() > 64)
+        l.child("sensors").fail("a sensor name has 1 to 64 characters: '" + name + "'");
+    }
     c.wait_for = read_names(l, "wait_for", c.wait_for);
     c.end_ack_from = read_names(l, "end_ack_from", c.end_ack_from);
     l.read("recorder_window_steps", c.recorder_window_steps);

@@ -3,17 +3,17 @@
 #include <vector>
 
 #include "sim/loop_timing.hpp"
-#include "sim/plant.hpp"
-#include "vehicle/vehicle.hpp"
 #include "sim/measurement.hpp"
+#include "sim/plant.hpp"
 #include "sim/quadrotor.hpp"
 #include "support/clock_mode.hpp"
+#include "vehicle/vehicle.hpp"
 
 namespace pf::plant {
 
 struct PlantConfig {
   service::ClockMode clock = service::ClockMode::Lockstep;
-  std::string profile = "lab";  // the controller profile whose rates the plant steps at
+  std::string profile = "lab";    // the controller profile whose rates the plant steps at
   double attitude_rate_hz = 0.0;  // 0: the profile's
   double position_rate_hz = 0.0;  // 0: the profile's (only checks the schedule)
   uint32_t plant_substeps = 1;
@@ -28,6 +28,9 @@ struct PlantConfig {
   std::string noise = "none";  // IMU noise: none | paper
   uint64_t seed = 1;
   std::vector<std::string> lockstep_sensors = {"mocap", "setpoint"};
+  // Lockstep: a step at which no sensor can publish (by the lookahead in its last ack) gets no
+  // sensing round; off, every step gets one (for comparison in benchmarks).
+  bool lookahead = true;
   std::vector<std::string> wait_for = {"pf-controller", "pf-mocap", "pf-setpoint"};
   std::vector<std::string> end_ack_from;  // lockstep peers that must confirm the end (the logger)
   // Lockstep: the plant never runs more than this many steps ahead of what the end_ack_from
@@ -35,7 +38,7 @@ struct PlantConfig {
   // losing samples once the DDS histories (1024 clocks, 4096 states) overflow. 0: no window.
   uint64_t recorder_window_steps = 128;
   double start_timeout_s = 60.0;
-  double step_timeout_s = 20.0;       // lockstep: a peer silent this long is fatal
+  double step_timeout_s = 20.0;  // lockstep: a peer silent this long is fatal
   // Lockstep: the plant arms its vehicle itself at the first step whose command says the
   // controller is ready (step 0 in an unfaulted run), so flights stay deterministic.
   bool arm_at_start = true;

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
+#include <fstream>
 #include <thread>
 
 #include "support/clock_qos.hpp"
@@ -29,6 +31,21 @@ sim::PlantConfig plant_config(const PlantConfig& c, const sim::LoopTiming& timin
 // lockstep timeouts' rule).
 constexpr double kCommandLatePeriods = 2.5;
 
+// One latency per step of a timed realtime run (up to an hour at 1 kHz); an open-ended run keeps
+// the first ten minutes' worth and counts the rest.
+std::size_t latency_capacity(const PlantConfig& c, const sim::LoopTiming& timing) {
+  if (c.clock == service::ClockMode::Lockstep) return 0;
+  const uint64_t steps =
+      c.duration_s > 0.0 ? timing.steps_for(std::min(c.duration_s, 3600.0)) : timing.steps_for(600.0);
+  return static_cast<std::size_t>(steps + 1);
+}
+
+int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 vehicle::SafetyConfig with_late_default(vehicle::SafetyConfig s, const sim::LoopTiming& timing) {
   if (s.command_late_s == 0.0) s.command_late_s = kCommandLatePeriods * timing.attitude_period_s();
   return s;
@@ -47,7 +64,8 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
       imu_model_(sim::noise_by_name(config.noise), config.seed),
       participant_(common.domain, "pf-plant", service::participant_profile(config.clock)),
       health_(participant_, common.vehicle, "pf-plant"),
-      peers_(participant_, common.vehicle) {
+      peers_(participant_, common.vehicle),
+      latency_(latency_capacity(config, timing), timing.attitude_period_ns) {
   const bool lockstep = config_.clock == service::ClockMode::Lockstep;
   arm_pending_ = lockstep && config_.arm_at_start;
   truth_writer_ = participant_.make_writer<pf::msg::SimTruthPubSubType>(dds::kSimTruth, qos_);
@@ -58,6 +76,7 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
     if (c.vehicle_id() != common_.vehicle) return;
     if (!lockstep) {
       // Realtime: straight into the vehicle's checks, on the vehicle clock of the step in flight.
+      latency_.answered(c.state_stamp_ns(), steady_ns());
       vehicle_.submit(to_command(c), vehicle_now_ns_.load());
       return;
     }
@@ -76,12 +95,13 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
         if (a.vehicle_id() != common_.vehicle) return;
         {
           std::lock_guard lock(mutex_);
-          auto& slot = acks_[a.node().to_string()];
-          if (a.step() >= slot.first) slot = {a.step(), a.published_count()};
+          acks_.record(a.node().to_string(), {a.step(), a.published_count(), a.next_publish_ns()});
         }
         cv_.notify_all();
       });
   clock_msg_.vehicle_id(common.vehicle);
+  for (const auto& sensor : config.lockstep_sensors) clock_msg_.sensors().emplace_back(sensor);
+  clock_msg_.lookahead(config.lookahead);
 }
 
 void PlantNode::on_control(const pf::msg::VehicleControl& c) {
@@ -114,6 +134,7 @@ void PlantNode::publish_state(uint64_t step) {
   truth.torque_body(service::to_array(applied.torque_body));
   truth_writer_.write(truth);
 
+  imu_sent_ = false;
   if (fault_.active(stamp)) {
     if (!imu_fault_logged_)
       spdlog::warn("fault injected: IMU stream stopped at t = {:.3f} s", timing_.time_s(step));
@@ -127,7 +148,9 @@ void PlantNode::publish_state(uint64_t step) {
     imu.orientation(service::to_array(m.orientation));
     imu.omega_body(service::to_array(m.omega_body));
     imu.accel_body(service::to_array(specific_force_body(step, state)));
-    if (imu_writer_.write(imu)) ++imu_published_;
+    if (config_.clock != service::ClockMode::Lockstep) latency_.published(stamp, steady_ns());
+    imu_sent_ = imu_writer_.write(imu);
+    if (imu_sent_) ++imu_published_;
   }
   publish_status(stamp, false);
 }
@@ -161,7 +184,9 @@ void PlantNode::publish_status(uint64_t now_ns, bool force) {
   }
 }
 
-void PlantNode::publish_clock(uint64_t step, uint8_t phase) {
+void PlantNode::publish_clock(uint64_t step, uint8_t phase, const std::vector<std::string>& asked) {
+  clock_msg_.asked().clear();
+  for (const auto& sensor : asked) clock_msg_.asked().emplace_back(sensor);
   clock_msg_.step(step);
   clock_msg_.stamp_ns(timing_.stamp_ns(step));
   clock_msg_.phase(phase);
@@ -170,23 +195,22 @@ void PlantNode::publish_clock(uint64_t step, uint8_t phase) {
   clock_msg_.status_count(statuses_published_);
   {
     std::lock_guard lock(mutex_);
-    clock_msg_.mocap_count(acks_.count(service::kMocapPeer) ? acks_[service::kMocapPeer].second : 0);
-    clock_msg_.setpoint_count(acks_.count(service::kSetpointPeer) ? acks_[service::kSetpointPeer].second : 0);
+    clock_msg_.mocap_count(acks_.published(service::kMocapPeer));
+    clock_msg_.setpoint_count(acks_.published(service::kSetpointPeer));
   }
   clock_writer_.write(clock_msg_);
 }
 
-bool PlantNode::wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who,
-                              bool resend_clock) {
+bool PlantNode::wait_answered(uint64_t step, const std::function<bool()>& answered,
+                              const std::function<std::string()>& who, bool resend_clock) {
   const auto give_up =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(config_.step_timeout_s);
   std::unique_lock lock(mutex_);
   while (!answered()) {
     if (dds::StopSignal::requested()) return false;
     if (std::chrono::steady_clock::now() > give_up) {
-      throw std::runtime_error("lockstep: no answer from " + who() + " for step " +
-                               std::to_string(clock_msg_.step()) + " within " +
-                               std::to_string(config_.step_timeout_s) + " s");
+      throw std::runtime_error("lockstep: no answer from " + who() + " for step " + std::to_string(step) +
+                               " within " + std::to_string(config_.step_timeout_s) + " s");
     }
     if (!cv_.wait_for(lock, kResendPeriod, answered) && resend_clock) {
       lock.unlock();
@@ -197,27 +221,26 @@ bool PlantNode::wait_answered(const std::function<bool()>& answered, const std::
   return true;
 }
 
-bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock) {
-  auto silent = [&] {
-    std::string list;
-    for (const auto& n : nodes) {
-      auto it = acks_.find(n);
-      if (it == acks_.end() || it->second.first < step) list += (list.empty() ? "" : ", ") + n;
-    }
-    return list;
-  };
-  return wait_answered([&] { return silent().empty(); }, silent, resend_clock);
+std::vector<std::string> PlantNode::sensors_to_ask(uint64_t stamp_ns) {
+  if (!config_.lookahead) return config_.lockstep_sensors;
+  std::lock_guard lock(mutex_);
+  return acks_.due(config_.lockstep_sensors, stamp_ns);
 }
 
-PlantNode::ControllerAnswer PlantNode::wait_for_controller(uint64_t step, vehicle::Command* command) {
+bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock) {
+  auto silent = [&] { return acks_.silent(nodes, step); };
+  return wait_answered(
+      step, [&] { return silent().empty(); }, silent, resend_clock);
+}
+
+PlantNode::ControllerAnswer PlantNode::wait_for_controller(uint64_t step, vehicle::Command* command,
+                                                           bool resend_clock) {
   const uint64_t stamp = timing_.stamp_ns(step);
   auto has_command = [&] { return latest_command_ && latest_command_->state_stamp_ns == stamp; };
-  auto acked = [&] {
-    auto it = acks_.find(service::kControllerPeer);
-    return it != acks_.end() && it->second.first >= step;
-  };
-  if (!wait_answered([&] { return has_command() || acked(); },
-                     [] { return std::string("the controller"); })) {
+  auto acked = [&] { return acks_.answered(service::kControllerPeer, step); };
+  if (!wait_answered(
+          step, [&] { return has_command() || acked(); }, [] { return std::string("the controller"); },
+          resend_clock)) {
     return ControllerAnswer::Stopped;
   }
   std::lock_guard lock(mutex_);
@@ -277,11 +300,24 @@ int PlantNode::run_lockstep() {
     const uint64_t stamp = timing_.stamp_ns(k);
     vehicle_now_ns_.store(stamp);
     publish_state(k);
-    publish_clock(k, pf::msg::PHASE_SENSE);
-    if (!wait_for_acks(k, config_.lockstep_sensors)) return 0;
-    publish_clock(k, pf::msg::PHASE_CONTROL);
+    // At a sensing step the controller, which reads the sensors' acks too, answers as soon as it
+    // holds what they count: sensing and control overlap. At a step no sensor can publish at, the
+    // controller's own copy of the lookahead tells it the same, and it answers the IMU sample.
+    bool clock_sent = true;
+    const std::vector<std::string> asked = sensors_to_ask(stamp);
+    if (!asked.empty()) {
+      ++sense_rounds_;
+      publish_clock(k, pf::msg::PHASE_SENSE, asked);
+      if (!wait_for_acks(k, asked)) return 0;
+    } else if (!config_.lookahead || !imu_sent_) {
+      publish_clock(k, pf::msg::PHASE_CONTROL);
+    } else if (k % pf::msg::RECORDER_PROGRESS_EVERY == 0) {
+      publish_clock(k, pf::msg::PHASE_PROGRESS);
+    } else {
+      clock_sent = false;
+    }
     vehicle::Command command;
-    const ControllerAnswer answer = wait_for_controller(k, &command);
+    const ControllerAnswer answer = wait_for_controller(k, &command, clock_sent);
     if (answer == ControllerAnswer::Stopped) return 0;
     if (answer == ControllerAnswer::Command) {
       ++commands_for_steps_;
@@ -306,11 +342,30 @@ int PlantNode::run_lockstep() {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const auto& plant = vehicle_.plant();
   spdlog::info(
-      "lockstep run finished: {} steps, {:.3f} s wall ({:.1f}x real time); {} touchdown(s), hardest {:.3f} "
-      "m/s",
-      steps, wall, config_.duration_s / wall, plant.touchdowns(), plant.max_touchdown_speed_mps());
+      "lockstep run finished: {} steps, {:.3f} s wall ({:.1f}x real time), {:.1f} us per step, {} sensing "
+      "rounds; {} touchdown(s), hardest {:.3f} m/s",
+      steps, wall, config_.duration_s / wall, steps > 0 ? wall * 1e6 / static_cast<double>(steps) : 0.0,
+      sense_rounds_, plant.touchdowns(), plant.max_touchdown_speed_mps());
   health_.set(pf::msg::HEALTH_STOPPING, "run finished");
   return 0;
+}
+
+void PlantNode::report_latency() const {
+  const sim::CommandLatency::Summary s = latency_.summary();
+  spdlog::info(
+      "commands: {} periods answered, IMU published -> command received p50 {:.1f} us, p99 {:.1f} us, p99.9 "
+      "{:.1f} us, max {:.1f} us; {} missed periods (longest streak {})",
+      s.answered, s.p50_us, s.p99_us, s.p999_us, s.max_us, s.missed, s.longest_missed_streak);
+  const char* run_dir = std::getenv("PF_RUN_DIR");
+  if (run_dir == nullptr) return;
+  const std::string path = std::string(run_dir) + "/latency-pf-plant.json";
+  std::ofstream out(path);
+  out << "{\"node\": \"pf-plant\", \"period_ns\": " << timing_.attitude_period_ns
+      << ", \"answered\": " << s.answered << ", \"missed\": " << s.missed
+      << ", \"longest_missed_streak\": " << s.longest_missed_streak << ", \"p50_us\": " << s.p50_us
+      << ", \"p99_us\": " << s.p99_us << ", \"p999_us\": " << s.p999_us << ", \"max_us\": " << s.max_us
+      << "}\n";
+  if (!out) spdlog::warn("cannot write {}", path);
 }
 
 int PlantNode::run_realtime() {
@@ -339,6 +394,7 @@ int PlantNode::run_realtime() {
   const auto& plant = vehicle_.plant();
   spdlog::info("realtime run finished: {} touchdown(s), hardest {:.3f} m/s", plant.touchdowns(),
                plant.max_touchdown_speed_mps());
+  report_latency();
   health_.set(pf::msg::HEALTH_STOPPING, "run finished");
   return 0;
 }

@@ -10,7 +10,9 @@
 #include <optional>
 
 #include "dds/app.hpp"
+#include "lockstep/ack_ledger.hpp"
 #include "plant/plant_config.hpp"
+#include "sim/command_latency.hpp"
 #include "sim/sim_vehicle.hpp"
 #include "support/fault.hpp"
 #include "support/peer_tracker.hpp"
@@ -32,19 +34,22 @@ class PlantNode {
   void publish_state(uint64_t step);
   void publish_status(uint64_t now_ns, bool force);
   Eigen::Vector3d specific_force_body(uint64_t step, const sim::RigidBodyState& state);
-  void publish_clock(uint64_t step, uint8_t phase);
+  void publish_clock(uint64_t step, uint8_t phase, const std::vector<std::string>& asked = {});
   // One step of the vehicle over its period: staleness timer, physics, divergence, touchdowns.
   void step_vehicle(uint64_t step);
   void on_control(const pf::msg::VehicleControl& control);
   // Lockstep waits: re-send the current clock sample while waiting, so a peer that matched late
   // (or a lost sample) cannot stall the run; give up after step_timeout_s.
   // `answered` and `who` run with mutex_ held.
-  bool wait_answered(const std::function<bool()>& answered, const std::function<std::string()>& who,
-                     bool resend_clock = true);
+  bool wait_answered(uint64_t step, const std::function<bool()>& answered,
+                     const std::function<std::string()>& who, bool resend_clock = true);
+  // The sensors that may publish at this step (all without lookahead): they get a sensing round.
+  std::vector<std::string> sensors_to_ask(uint64_t stamp_ns);
   bool wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock = true);
   // The controller answers each CONTROL phase with the command of that step, or (when it has
   // none, e.g. its IMU input is gone) with an ack.
-  ControllerAnswer wait_for_controller(uint64_t step, vehicle::Command* command);
+  // resend_clock: this step has a clock sample to repeat while waiting.
+  ControllerAnswer wait_for_controller(uint64_t step, vehicle::Command* command, bool resend_clock);
 
   PlantConfig config_;
   dds::CommonOptions common_;
@@ -70,8 +75,13 @@ class PlantNode {
 
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::optional<vehicle::Command> latest_command_;             // lockstep: handed to the vehicle by the loop
-  std::map<std::string, std::pair<uint64_t, uint64_t>> acks_;  // node -> (step, published_count)
+  std::optional<vehicle::Command> latest_command_;  // lockstep: handed to the vehicle by the loop
+  lockstep::AckLedger acks_;
+  uint64_t sense_rounds_ = 0;
+
+  // Realtime: IMU published -> command received, as this vehicle sees it.
+  sim::CommandLatency latency_;
+  void report_latency() const;
 
   uint64_t imu_published_ = 0;
   uint64_t commands_for_steps_ = 0;  // lockstep: commands received for earlier steps
@@ -81,6 +91,7 @@ class PlantNode {
   vehicle::Arming last_arming_ = vehicle::Arming::Disarmed;
   bool arm_pending_ = false;
   bool imu_fault_logged_ = false;
+  bool imu_sent_ = false;                             // the IMU sample of the step in flight went out
   std::optional<Eigen::Vector3d> previous_velocity_;  // truth of the last IMU sample
 };
 

@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "lockstep/lookahead.hpp"
 #include "support/clock_qos.hpp"
 #include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
@@ -54,6 +55,7 @@ int SetpointNode::run() {
 
 int SetpointNode::run_lockstep() {
   uint64_t acked_step = UINT64_MAX;
+  uint64_t next_publish_ns = pf::msg::LOOKAHEAD_ANY_STEP;
   const uint64_t republish_ns = static_cast<uint64_t>(config_.republish_period_s * 1e9);
   std::optional<uint64_t> last_sent;
   while (!dds::StopSignal::requested()) {
@@ -63,7 +65,7 @@ int SetpointNode::run_lockstep() {
       spdlog::info("lockstep run ended at step {}: {} set-points published", clock->step(), published_);
       return 0;
     }
-    if (clock->phase() != pf::msg::PHASE_SENSE) continue;
+    if (clock->phase() != pf::msg::PHASE_SENSE || !service::asked(*clock, service::kSetpointPeer)) continue;
     if (clock->step() != acked_step) {
       const uint64_t now = clock->stamp_ns();
       if (auto changed = source_.poll(now)) {
@@ -74,8 +76,13 @@ int SetpointNode::run_lockstep() {
         last_sent = now;
       }
       acked_step = clock->step();
+      // The next waypoint or the next re-publication, whichever comes first.
+      std::optional<uint64_t> republish;
+      if (republish_ns > 0 && last_sent) republish = *last_sent + republish_ns;
+      next_publish_ns =
+          lockstep::earliest(source_.next_change_after(now).value_or(lockstep::kNever), republish);
     }
-    service::send_ack(ack_writer_, vehicle_, service::kSetpointPeer, acked_step, published_);
+    service::send_ack(ack_writer_, vehicle_, service::kSetpointPeer, acked_step, published_, next_publish_ns);
   }
   return 0;
 }

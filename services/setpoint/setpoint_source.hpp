@@ -17,6 +17,9 @@ class SetpointSource {
   virtual std::optional<control::Reference> poll(uint64_t t_ns) = 0;
   // The set-point currently in force (for periodic re-publication).
   virtual const control::Reference& current() const = 0;
+  // Lockstep lookahead: the earliest t > t_ns at which poll may return a set-point (nothing: never
+  // again). A source that cannot tell says t_ns + 1, the next step.
+  virtual std::optional<uint64_t> next_change_after(uint64_t t_ns) const { return t_ns + 1; }
 };
 
 class MissionSource final : public SetpointSource {
@@ -24,6 +27,7 @@ class MissionSource final : public SetpointSource {
   explicit MissionSource(mission::Mission mission) : mission_(std::move(mission)) {}
   std::optional<control::Reference> poll(uint64_t t_ns) override;
   const control::Reference& current() const override { return mission_.waypoints[index_].reference; }
+  std::optional<uint64_t> next_change_after(uint64_t t_ns) const override;
 
  private:
   mission::Mission mission_;

@@ -7,4 +7,4 @@ target_link_libraries(pf_clock_mode PRIVATE pf_warnings)
 
 add_library(pf_service_support STATIC msg_convert.cpp peer_tracker.cpp fault.cpp vehicle_status_message.cpp)
 target_include_directories(pf_service_support PUBLIC ${PROJECT_SOURCE_DIR}/services)
-target_link_libraries(pf_service_support PUBLIC pf_app pf_sim pf_config pf_clock_mode PRIVATE pf_warnings)
+target_link_libraries(pf_service_support PUBLIC pf_app pf_sim pf_config pf_clock_mode pf_lockstep PRIVATE pf_warnings)

@@ -18,9 +18,11 @@ nlohmann::json distributed(const std::string& profile, int domain, const std::ve
   for (const auto& v : vars) {
     if (v.rfind("noise=", 0) == 0) report_args += " --noise " + v.substr(6);
   }
-  const auto report = run(quote(bin("pf-flight-report")) + " " + quote((run_dir / "logger").string()) + report_args,
-                          (dir / "report.err").string());
-  EXPECT_EQ(report.exit_code, 0) << read_file(dir / "report.err") << "\nplant log:\n" << read_file(run_dir / "plant.log");
+  const auto report =
+      run(quote(bin("pf-flight-report")) + " " + quote((run_dir / "logger").string()) + report_args,
+          (dir / "report.err").string());
+  EXPECT_EQ(report.exit_code, 0) << read_file(dir / "report.err") << "\nplant log:\n"
+                                 << read_file(run_dir / "plant.log");
   if (run_dir_out) *run_dir_out = run_dir;
   return last_json_line(report.out);
 }
@@ -39,18 +41,45 @@ void expect_same_flight(const nlohmann::json& a, const nlohmann::json& b) {
       EXPECT_NEAR(a.at(key)[i].get<double>(), b.at(key)[i].get<double>(), 1e-9) << key << "[" << i << "]";
     }
   }
-  EXPECT_NEAR(a.at("final_position_error_m").get<double>(), b.at("final_position_error_m").get<double>(), 1e-9);
+  EXPECT_NEAR(a.at("final_position_error_m").get<double>(), b.at("final_position_error_m").get<double>(),
+              1e-9);
   EXPECT_NEAR(a.at("max_thrust_n").get<double>(), b.at("max_thrust_n").get<double>(), 1e-9);
-  EXPECT_NEAR(a.at("max_torque_nm").get<double>(), b.at("max_torque_nm").get<double>(), 1e-9 * b.at("max_torque_nm").get<double>());
+  EXPECT_NEAR(a.at("max_torque_nm").get<double>(), b.at("max_torque_nm").get<double>(),
+              1e-9 * b.at("max_torque_nm").get<double>());
 }
 
 }  // namespace
 
+// "lockstep run finished: N steps, ..., S sensing rounds; ..." from the plant's log.
+std::pair<long, long> steps_and_sensing_rounds(const std::filesystem::path& run_dir) {
+  const std::string log = read_file(run_dir / "plant.log");
+  const auto at = log.find("lockstep run finished: ");
+  if (at == std::string::npos) return {-1, -1};
+  const long steps = std::stol(log.substr(at + 23));
+  const auto rounds_end = log.find(" sensing rounds", at);
+  if (rounds_end == std::string::npos) return {steps, -1};
+  const auto rounds_start = log.rfind(' ', rounds_end - 1) + 1;
+  return {steps, std::stol(log.substr(rounds_start, rounds_end - rounds_start))};
+}
+
 TEST(StackLockstep, LabSquareEqualsInProcessSimulation) {
-  const auto a = distributed("lab", 120, {"noise=none"});
+  std::filesystem::path run_dir;
+  const auto a = distributed("lab", 120, {"noise=none"}, &run_dir);
   const auto b = in_process("--profile lab --noise none");
   expect_same_flight(a, b);
   EXPECT_LT(a.at("final_position_error_m").get<double>(), 0.05);
+  // Lookahead: only the 2 500 mocap frames (the mission's way-points and re-sends fall on them)
+  // need a sensing round; the other four steps in five are IMU out, command back.
+  EXPECT_EQ(steps_and_sensing_rounds(run_dir), std::make_pair(12500L, 2500L))
+      << read_file(run_dir / "plant.log");
+}
+
+TEST(StackLockstep, LabSquareWithoutLookaheadIsTheSameFlight) {
+  std::filesystem::path run_dir;
+  const auto a = distributed("lab", 133, {"noise=none", "lookahead=off"}, &run_dir);
+  expect_same_flight(a, in_process("--profile lab --noise none"));
+  EXPECT_EQ(steps_and_sensing_rounds(run_dir), std::make_pair(12500L, 12500L))
+      << read_file(run_dir / "plant.log");
 }
 
 TEST(StackLockstep, PaperSquareAt4kHzEqualsInProcessSimulation) {

@@ -233,6 +233,10 @@ public:
             EXPECT_EQ(fields_[at_++], std::to_string(static_cast<unsigned long long>(value))) << name;
         } else if constexpr (requires { value.c_str(); }) {
             EXPECT_EQ(fields_[at_++], std::string(value.c_str())) << name;  // test strings hold no commas
+        } else if constexpr (requires { value.front().c_str(); }) {
+            std::string joined;  // a sequence of strings: one column, ';' between
+            for (const auto& item : value) joined += (joined.empty() ? "" : ";") + std::string(item.c_str());
+            EXPECT_EQ(fields_[at_++], joined) << name;
         } else {
             for (double v : value) {
                 ASSERT_LT(at_, fields_.size()) << name;

@@ -14,12 +14,18 @@ struct Proc {
 
 std::vector<Proc> processes() {
   return {
-      {"logger", "    exec: pf-logger\n    args: [\"--ready-topics\", \"pf/sim/truth,pf/vehicle/command,pf/mocap/pose,pf/setpoint\"]\n"},
-      {"controller", "    exec: pf-controller\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\"]\n"},
+      {"logger",
+       "    exec: pf-logger\n    args: [\"--ready-topics\", "
+       "\"pf/sim/truth,pf/vehicle/command,pf/mocap/pose,pf/setpoint\"]\n"},
+      {"controller",
+       "    exec: pf-controller\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\"]\n"},
       {"mocap", "    exec: pf-mocap\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\"]\n"},
-      {"setpoint", "    exec: pf-setpoint\n    args: [\"--clock\", \"lockstep\", \"--mission\", \"square\"]\n"},
-      {"plant", "    exec: pf-plant\n    required: true\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\", \"--duration\", \"6\", "
-                "\"--wait-for\", \"pf-controller,pf-mocap,pf-setpoint,pf-logger\", \"--end-ack-from\", \"logger\"]\n"},
+      {"setpoint",
+       "    exec: pf-setpoint\n    args: [\"--clock\", \"lockstep\", \"--mission\", \"square\"]\n"},
+      {"plant",
+       "    exec: pf-plant\n    required: true\n    args: [\"--clock\", \"lockstep\", \"--profile\", "
+       "\"lab\", \"--duration\", \"6\", "
+       "\"--wait-for\", \"pf-controller,pf-mocap,pf-setpoint,pf-logger\", \"--end-ack-from\", \"logger\"]\n"},
   };
 }
 
@@ -62,13 +68,16 @@ TEST(StackRecorderWindow, PlantWaitsForTheRecorderAndNamesItWhenItFallsSilent) {
     yaml += "  - name: " + std::string(p.name) + "\n" + p.yaml;
   }
   // "silent-recorder" never acks: the plant may run 32 steps (+ the 16-step check period) ahead.
-  yaml += "  - name: plant\n    exec: pf-plant\n    required: true\n    config: " + (dir / "plant.yaml").string() +
-          "\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\", \"--duration\", \"6\", \"--end-ack-from\", \"silent-recorder\"]\n";
+  yaml += "  - name: plant\n    exec: pf-plant\n    required: true\n    config: " +
+          (dir / "plant.yaml").string() +
+          "\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\", \"--duration\", \"6\", "
+          "\"--end-ack-from\", \"silent-recorder\"]\n";
   write_file(dir / "launch.yaml", yaml);
   const auto r = launch((dir / "launch.yaml").string(), dir / "run", 132);
   EXPECT_NE(r.exit_code, 0);
   const std::string log = read_file(dir / "run" / "plant.log");
-  EXPECT_NE(log.find("no answer from silent-recorder for step 47"), std::string::npos) << log;
+  // At step 48 the plant waits for "recorded through step 16" (48 - 32), which never comes.
+  EXPECT_NE(log.find("no answer from silent-recorder for step 16"), std::string::npos) << log;
   const auto published = nlohmann::json::parse(read_file(dir / "run" / "published-pf-plant.json"));
   EXPECT_EQ(published["topics"]["pf/sim/truth"], 48) << "steps 0..47, then the wait at step 48";
 }

@@ -51,10 +51,25 @@ TEST_F(DryRunTest, UsesFileDefaults) {
   ASSERT_EQ(run.exit_status, 0) << run.err;
   const std::string plant = line_of(run.out, "plant");
   EXPECT_EQ(plant, "plant: PF_RUN_DIR=" + run_dir().string() +
-                       " /bin/echo --profile lab 'literal-${kept}' --config " + (dir_.path() / "plant.yaml").string() +
-                       " --domain 4 --vehicle 3");
+                       " /bin/echo --profile lab 'literal-${kept}' --config " +
+                       (dir_.path() / "plant.yaml").string() + " --domain 4 --vehicle 3");
   EXPECT_EQ(line_of(run.out, "tool"), "tool: PF_RUN_DIR=" + run_dir().string() + " /bin/echo lab-only");
   EXPECT_FALSE(fs::exists(run_dir())) << "--dry-run must not create the run directory";
+}
+
+TEST(DryRunRealtime, RealtimeKeyBecomesTheEnvironmentTheProcessAppliesItself) {
+  TempDir dir;
+  write_file(dir.path() / "launch.yaml",
+             "processes:\n"
+             "  - name: controller\n"
+             "    exec: /bin/echo\n"
+             "    realtime: {fifo_priority: 80, lock_memory: true}\n");
+  const LauncherRun run = run_launcher(
+      {(dir.path() / "launch.yaml").string(), "--dry-run", "--run-dir", (dir.path() / "run").string()},
+      dir.path());
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  EXPECT_NE(run.out.find("PF_RT_FIFO_PRIORITY=80 PF_RT_LOCK_MEMORY=1 /bin/echo"), std::string::npos)
+      << run.out;
 }
 
 TEST_F(DryRunTest, CommandLineOverridesVarsAndDomain) {
@@ -68,9 +83,9 @@ TEST_F(DryRunTest, CommandLineOverridesVarsAndDomain) {
 }
 
 TEST_F(DryRunTest, OptionsMayPrecedeTheLaunchFile) {
-  const LauncherRun run = run_launcher(
-      {"--var", "profile=field", "--dry-run", "--run-dir", run_dir().string(), (dir_.path() / "launch.yaml").string()},
-      dir_.path());
+  const LauncherRun run = run_launcher({"--var", "profile=field", "--dry-run", "--run-dir",
+                                        run_dir().string(), (dir_.path() / "launch.yaml").string()},
+                                       dir_.path());
   ASSERT_EQ(run.exit_status, 0) << run.err;
   EXPECT_NE(line_of(run.out, "plant").find("--profile field "), std::string::npos) << run.out;
 }
@@ -83,7 +98,8 @@ TEST_F(DryRunTest, ConfigFallsBackToRoot) {
              "processes:\n  - name: p\n    exec: /bin/echo\n    config: services/shared.yaml\n");
   const LauncherRun run = dry_run({"--root", root.path().string()});
   ASSERT_EQ(run.exit_status, 0) << run.err;
-  EXPECT_NE(run.out.find("--config " + (root.path() / "services" / "shared.yaml").string()), std::string::npos)
+  EXPECT_NE(run.out.find("--config " + (root.path() / "services" / "shared.yaml").string()),
+            std::string::npos)
       << run.out;
 }
 

@@ -85,6 +85,20 @@ TEST_F(LauncherRunTest, RequiredExitZeroStopsOthersAndSucceeds) {
   EXPECT_FALSE(main_entry.at("stopped_by_launcher").get<bool>());
 }
 
+TEST_F(LauncherRunTest, SummaryHoldsEachRunsCpuTimeAndPeakMemory) {
+  write_launch(
+      "processes:\n"
+      "  - name: busy\n"
+      "    exec: /bin/sh\n"
+      "    args: ['-c', 'i=0; while [ $i -lt 300000 ]; do i=$((i+1)); done']\n"
+      "    required: true\n");
+  const LauncherRun run = launch();
+  ASSERT_EQ(run.exit_status, 0) << run.out << run.err;
+  const json busy = process_entry(read_summary(run_dir()), "busy").at("runs").at(0);
+  EXPECT_GT(busy.at("cpu_user_s").get<double>() + busy.at("cpu_system_s").get<double>(), 0.01) << busy.dump();
+  EXPECT_GT(busy.at("max_rss_kib").get<long>(), 0) << busy.dump();
+}
+
 TEST_F(LauncherRunTest, RequiredExitNonZeroFailsAndNamesProcess) {
   write_launch("processes:\n" + idle_worker("alpha") + required_main({"alpha"}, 3));
   const LauncherRun run = launch();
@@ -139,7 +153,8 @@ TEST_F(LauncherRunTest, RespawnedProcessThatRecoversIsNotAFailure) {
   write_launch(
       "processes:\n"
       "  - name: recovers\n    exec: /bin/sh\n"
-      "    args: ['-c', 'echo attempt >> \"$PF_RUN_DIR/attempts\"; [ $(wc -l < \"$PF_RUN_DIR/attempts\") -ge 3 ]']\n"
+      "    args: ['-c', 'echo attempt >> \"$PF_RUN_DIR/attempts\"; [ $(wc -l < \"$PF_RUN_DIR/attempts\") -ge "
+      "3 ]']\n"
       "    respawn: true\n    respawn_max: 5\n");
   const LauncherRun run = launch();
   EXPECT_EQ(run.exit_status, 0) << run.out << run.err;
@@ -151,7 +166,8 @@ class StopSignalTest : public LauncherRunTest, public ::testing::WithParamInterf
 
 TEST_P(StopSignalTest, StopsAllChildrenInReverseOrder) {
   write_launch("processes:\n" + idle_worker("first") + idle_worker("second"));
-  const pid_t launcher = start_launcher({launch_file().string(), "--run-dir", run_dir().string()}, dir_.path());
+  const pid_t launcher =
+      start_launcher({launch_file().string(), "--run-dir", run_dir().string()}, dir_.path());
   ASSERT_TRUE(wait_for_file(run_dir() / "first.ready", launcher));
   ASSERT_TRUE(wait_for_file(run_dir() / "second.ready", launcher));
   ASSERT_EQ(::kill(launcher, GetParam()), 0);
@@ -182,7 +198,8 @@ TEST_F(LauncherRunTest, ChildIgnoringSigtermIsKilledAfterStopTimeout) {
   write_launch(
       "processes:\n"
       "  - name: stubborn\n    exec: /bin/sh\n    stop_timeout_s: 0.2\n"
-      "    args: ['-c', 'trap \"\" TERM; touch \"$PF_RUN_DIR/stubborn.ready\"; while :; do sleep 0.05; done']\n" +
+      "    args: ['-c', 'trap \"\" TERM; touch \"$PF_RUN_DIR/stubborn.ready\"; while :; do sleep 0.05; "
+      "done']\n" +
       required_main({"stubborn"}, 0));
   const LauncherRun run = launch();
   EXPECT_EQ(run.exit_status, 0) << run.out << run.err;

@@ -9,8 +9,10 @@ add_executable(pf_core_tests
   controller_core_test.cpp
   plant_test.cpp
   vehicle_test.cpp
-  setpoint_mux_test.cpp)
-target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core pf_vehicle GTest::gtest_main pf_warnings)
+  setpoint_mux_test.cpp
+  lockstep_test.cpp
+  command_latency_test.cpp)
+target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core pf_vehicle pf_lockstep GTest::gtest_main pf_warnings)
 gtest_discover_tests(pf_core_tests PROPERTIES LABELS unit)
 
 add_executable(pf_joystick_tests

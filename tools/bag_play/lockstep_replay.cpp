@@ -39,7 +39,7 @@ struct RecordedSample {
 struct Step {
     std::uint64_t step = 0;
     std::uint64_t stamp_ns = 0;
-    // From the recorded PHASE_CONTROL clock; when absent, inputs stamped <= stamp_ns are due.
+    // From the recorded clocks (see load); when absent, inputs stamped <= stamp_ns are due.
     std::optional<std::uint64_t> mocap_count;
     std::optional<std::uint64_t> setpoint_count;
 };
@@ -92,16 +92,20 @@ Recording load(const std::filesystem::path& file) {
     if (rec.imus.empty()) throw std::runtime_error(file.string() + ": no " + std::string(pf::dds::kImu) + " messages to replay");
     // Steps come from the IMU samples (one per step; the plant publishes one more with PHASE_END),
     // because the recorder may have lost clock samples: the clock is KEEP_LAST and re-sent. The
-    // input counts of a step come from its recorded PHASE_CONTROL sample when there is one.
-    std::map<std::uint64_t, const pf::msg::LockstepClock*> control_by_stamp;
+    // input counts of a step come from its recorded PHASE_CONTROL sample when there is one (no
+    // sensor published at that step); else from the next step's clock of any phase, whose counts
+    // are what the sensors' acks of this step said.
+    std::map<std::uint64_t, const pf::msg::LockstepClock*> control_by_stamp, any_by_stamp;
     std::optional<std::uint64_t> last_control_stamp;
     for (const auto& c : clocks) {
         if (c.phase() == pf::msg::PHASE_END) {
             if (!rec.end_clock) rec.end_clock = c;
         } else if (c.phase() == pf::msg::PHASE_CONTROL) {
             control_by_stamp.emplace(c.stamp_ns(), &c);
-            last_control_stamp = std::max(last_control_stamp.value_or(0), c.stamp_ns());
         }
+        if (c.phase() == pf::msg::PHASE_END && any_by_stamp.count(c.stamp_ns())) continue;
+        any_by_stamp.emplace(c.stamp_ns(), &c);
+        if (c.phase() != pf::msg::PHASE_END) last_control_stamp = std::max(last_control_stamp.value_or(0), c.stamp_ns());
     }
     for (const auto& imu : rec.imus) {
         if (rec.end_clock && imu.stamp_ns >= rec.end_clock->stamp_ns()) continue;
@@ -112,6 +116,10 @@ Recording load(const std::filesystem::path& file) {
             step.step = it->second->step();
             step.mocap_count = it->second->mocap_count();
             step.setpoint_count = it->second->setpoint_count();
+        } else if (auto next = any_by_stamp.upper_bound(imu.stamp_ns); next != any_by_stamp.end()) {
+            if (auto same = any_by_stamp.find(imu.stamp_ns); same != any_by_stamp.end()) step.step = same->second->step();
+            step.mocap_count = next->second->mocap_count();
+            step.setpoint_count = next->second->setpoint_count();
         }
         rec.steps.push_back(step);
     }

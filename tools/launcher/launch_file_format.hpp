@@ -23,6 +23,11 @@ inline constexpr const char* kLaunchFileFormat = R"(LAUNCH FILE FORMAT (YAML)
       respawn: false      # default false; restart after a non-zero exit or a signal,
       respawn_max: 3      #   at most this many times (default 3), 0.5 s after each exit
       env: {KEY: value}   # optional extra environment (values may use ${var})
+      realtime: {fifo_priority: 80, lock_memory: true}
+                          # optional, for the control path (controller, vehicle): SCHED_FIFO
+                          #   priority 1..99 and mlockall, applied by the process at start to
+                          #   itself and every thread it starts (passed as PF_RT_FIFO_PRIORITY,
+                          #   PF_RT_LOCK_MEMORY); refused by the system -> one warning, runs on
       stop_timeout_s: 5   # default 5; SIGTERM, then SIGKILL after this many seconds
       pass_common: true   # default true; append --domain N (and --vehicle ID if set)
   arm: {when: ready, timeout_s: 30}

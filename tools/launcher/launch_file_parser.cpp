@@ -20,7 +20,9 @@ constexpr int kMaxDomainId = 232;  // highest domain id for which RTPS port mapp
 const std::vector<std::string> kTopLevelKeys = {"name", "domain", "vehicle", "vars", "processes", "arm"};
 const std::vector<std::string> kArmKeys = {"when", "timeout_s"};
 const std::vector<std::string> kProcessKeys = {"name",    "exec",        "args", "config",         "required",
-                                               "respawn", "respawn_max", "env",  "stop_timeout_s", "pass_common"};
+                                               "respawn", "respawn_max", "env",  "stop_timeout_s", "pass_common",
+                                                "realtime"};
+const std::vector<std::string> kRealtimeKeys = {"fifo_priority", "lock_memory"};
 
 class Reader {
  public:
@@ -169,6 +171,19 @@ ProcessSpec parse_process(const Reader& reader, const YAML::Node& node, const st
         if (env_key.empty() || env_key.find('=') != std::string::npos)
           reader.fail(value, env_path, "environment variable names must be non-empty and contain no '='");
         process.env.emplace_back(env_key, reader.sourced(env_value, env_path));
+      }
+    } else if (key == "realtime") {
+      // Passed on as environment (dds/realtime_scheduling.hpp): the process applies it itself,
+      // before its DDS threads exist, and says so once if the system refuses.
+      for (const auto& [rt_key, rt_value] : reader.entries(value, key_path, &kRealtimeKeys)) {
+        const std::string rt_path = key_path + "." + rt_key;
+        if (rt_key == "fifo_priority") {
+          process.env.emplace_back("PF_RT_FIFO_PRIORITY",
+                                   SourcedString{std::to_string(reader.int_value(rt_value, rt_path, 1, 99)), rt_path});
+        } else {
+          process.env.emplace_back("PF_RT_LOCK_MEMORY",
+                                   SourcedString{reader.bool_value(rt_value, rt_path) ? "1" : "0", rt_path});
+        }
       }
     } else if (key == "stop_timeout_s") {
       process.stop_timeout_s = reader.positive_seconds(value, key_path);

@@ -22,6 +22,9 @@ nlohmann::json run_json(const RunRecord& run) {
   out["signal_name"] = run.signal ? nlohmann::json(signal_name(*run.signal)) : nlohmann::json(nullptr);
   out["stopped_by_launcher"] = run.stopped_by_launcher;
   out["killed_after_timeout"] = run.killed_after_timeout;
+  out["cpu_user_s"] = run.cpu_user_s;
+  out["cpu_system_s"] = run.cpu_system_s;
+  out["max_rss_kib"] = run.max_rss_kib;
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <cerrno>
@@ -30,7 +31,8 @@ struct ProcessState {
 
 std::string describe_exit(const RunRecord& run) {
   if (run.exit_code) return "exited with status " + std::to_string(*run.exit_code);
-  if (run.signal) return "was killed by signal " + std::to_string(*run.signal) + " (" + signal_name(*run.signal) + ")";
+  if (run.signal)
+    return "was killed by signal " + std::to_string(*run.signal) + " (" + signal_name(*run.signal) + ")";
   return "ended in an unknown way";
 }
 
@@ -198,8 +200,8 @@ class Supervisor {
         state.term_sent = true;
         state.kill_deadline = now + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(state.spec->stop_timeout_s));
-        log_.info("stopping '{}' pid {} with SIGTERM (SIGKILL after {} s)", state.spec->name, state.running_pid,
-                  state.spec->stop_timeout_s);
+        log_.info("stopping '{}' pid {} with SIGTERM (SIGKILL after {} s)", state.spec->name,
+                  state.running_pid, state.spec->stop_timeout_s);
         return;
       }
       if (!state.kill_sent && state.kill_deadline && now >= *state.kill_deadline) {
@@ -217,13 +219,20 @@ class Supervisor {
       if (state.running_pid == 0) continue;
       int status = 0;
       pid_t got = 0;
+      struct rusage usage {};
       do {
-        got = ::waitpid(state.running_pid, &status, WNOHANG);
+        got = ::wait4(state.running_pid, &status, WNOHANG, &usage);
       } while (got < 0 && errno == EINTR);
       if (got == 0) continue;
       RunRecord& run = state.outcome.runs.back();
+      if (got > 0) {
+        run.cpu_user_s = static_cast<double>(usage.ru_utime.tv_sec) + usage.ru_utime.tv_usec * 1e-6;
+        run.cpu_system_s = static_cast<double>(usage.ru_stime.tv_sec) + usage.ru_stime.tv_usec * 1e-6;
+        run.max_rss_kib = usage.ru_maxrss;
+      }
       if (got < 0) {
-        log_.error("waitpid for '{}' pid {} failed: {}", state.spec->name, state.running_pid, std::strerror(errno));
+        log_.error("waitpid for '{}' pid {} failed: {}", state.spec->name, state.running_pid,
+                   std::strerror(errno));
       } else if (WIFEXITED(status)) {
         run.exit_code = WEXITSTATUS(status);
       } else if (WIFSIGNALED(status)) {
@@ -255,7 +264,8 @@ class Supervisor {
       return;
     }
     if (!clean) fail(state, describe_exit(run));
-    if (state.spec->required) begin_shutdown("required process '" + state.spec->name + "' " + describe_exit(run));
+    if (state.spec->required)
+      begin_shutdown("required process '" + state.spec->name + "' " + describe_exit(run));
   }
 
   // The arm process's end is the arming's outcome: one line that says it, and never a reason to

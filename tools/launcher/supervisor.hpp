@@ -22,6 +22,10 @@ struct RunRecord {
   std::optional<int> signal;     // set when a signal ended it
   bool stopped_by_launcher = false;
   bool killed_after_timeout = false;
+  // From the kernel at the exit (wait4): CPU time of the process and its threads, peak RSS.
+  double cpu_user_s = 0.0;
+  double cpu_system_s = 0.0;
+  long max_rss_kib = 0;
 };
 
 struct ProcessOutcome {

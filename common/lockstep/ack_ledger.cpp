@@ -1,0 +1,41 @@
+#include "lockstep/ack_ledger.hpp"
+
+namespace pf::lockstep {
+
+void AckLedger::record(const std::string& node, const Answer& answer) {
+  auto [it, first] = answers_.try_emplace(node, answer);
+  if (!first && answer.step >= it->second.step) it->second = answer;
+}
+
+bool AckLedger::sense_due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const {
+  return !due(sensors, stamp_ns).empty();
+}
+
+std::vector<std::string> AckLedger::due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const {
+  std::vector<std::string> out;
+  for (const auto& s : sensors) {
+    auto it = answers_.find(s);
+    if (it == answers_.end() || it->second.next_publish_ns <= stamp_ns) out.push_back(s);
+  }
+  return out;
+}
+
+std::string AckLedger::silent(const std::vector<std::string>& nodes, uint64_t step) const {
+  std::string list;
+  for (const auto& n : nodes) {
+    if (!answered(n, step)) list += (list.empty() ? "" : ", ") + n;
+  }
+  return list;
+}
+
+bool AckLedger::answered(const std::string& node, uint64_t step) const {
+  auto it = answers_.find(node);
+  return it != answers_.end() && it->second.step >= step;
+}
+
+uint64_t AckLedger::published(const std::string& node) const {
+  auto it = answers_.find(node);
+  return it == answers_.end() ? 0 : it->second.published;
+}
+
+}  // namespace pf::lockstep

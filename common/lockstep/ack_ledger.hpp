@@ -1,0 +1,38 @@
+#pragma once
+// The clock master's record of its lockstep peers' answers: which step each one answered last,
+// how many samples it had published then, and when it may publish next. No DDS: the plant and
+// its tests feed it.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pf::lockstep {
+
+class AckLedger {
+ public:
+  struct Answer {
+    uint64_t step = 0;
+    uint64_t published = 0;
+    uint64_t next_publish_ns = 0;
+  };
+
+  // Keeps the newest step's answer; a re-sent older one changes nothing.
+  void record(const std::string& node, const Answer& answer);
+
+  // Whether step `stamp_ns` needs a sensing round: some listed sensor has never answered, or may
+  // publish at or before that time.
+  bool sense_due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const;
+  // The listed sensors that may publish at stamp_ns (or never answered): the ones to ask.
+  std::vector<std::string> due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const;
+  // The listed nodes that have not answered `step` yet, comma-separated ("" when all have).
+  std::string silent(const std::vector<std::string>& nodes, uint64_t step) const;
+  bool answered(const std::string& node, uint64_t step) const;
+  // Samples the node had published at its last answer (0 before any).
+  uint64_t published(const std::string& node) const;
+
+ private:
+  std::map<std::string, Answer, std::less<>> answers_;
+};
+
+}  // namespace pf::lockstep

@@ -1,0 +1,53 @@
+#include "sim/command_latency.hpp"
+
+#include <gtest/gtest.h>
+
+namespace pf::sim {
+namespace {
+
+constexpr uint64_t kPeriod = 1'000'000;  // 1 kHz
+
+TEST(CommandLatency, MeasuresPublishedToReceivedAndIgnoresRepeatedAnswers) {
+  CommandLatency latency(100, kPeriod);
+  for (uint64_t k = 0; k < 10; ++k) {
+    const int64_t sent = static_cast<int64_t>(k * kPeriod);
+    latency.published(k * kPeriod, sent);
+    latency.answered(k * kPeriod, sent + 100'000 + static_cast<int64_t>(k) * 1'000);  // 100..109 us
+    latency.answered(k * kPeriod, sent + 900'000);                                    // a repeat
+  }
+  const auto s = latency.summary();
+  EXPECT_EQ(s.answered, 10u);
+  EXPECT_EQ(s.missed, 0u);
+  EXPECT_DOUBLE_EQ(s.p50_us, 104.0);
+  EXPECT_DOUBLE_EQ(s.max_us, 109.0);
+}
+
+TEST(CommandLatency, APeriodUnansweredWhenTheNextGoesOutIsMissedAndStreaksAreKept) {
+  CommandLatency latency(100, kPeriod);
+  latency.published(0, 0);  // before the controller answers anything: not judged
+  latency.published(kPeriod, 1'000'000);
+  latency.answered(kPeriod, 1'200'000);
+  for (uint64_t k = 2; k < 6; ++k)
+    latency.published(k * kPeriod, static_cast<int64_t>(k * kPeriod));  // 2..4 missed
+  latency.answered(5 * kPeriod, 5'100'000);
+  latency.published(6 * kPeriod, 6'000'000);
+  latency.answered(2 * kPeriod, 6'500'000);  // late beyond the judgement: still a latency sample
+  const auto s = latency.summary();
+  EXPECT_EQ(s.missed, 3u);
+  EXPECT_EQ(s.longest_missed_streak, 3u);
+  EXPECT_EQ(s.answered, 3u);
+  EXPECT_DOUBLE_EQ(s.max_us, 4500.0);
+}
+
+TEST(CommandLatency, KeepsNoMoreThanItsCapacityButCountsEverything) {
+  CommandLatency latency(2, kPeriod);
+  for (uint64_t k = 0; k < 5; ++k) {
+    latency.published(k * kPeriod, static_cast<int64_t>(k * kPeriod));
+    latency.answered(k * kPeriod, static_cast<int64_t>(k * kPeriod) + 50'000);
+  }
+  EXPECT_EQ(latency.summary().answered, 5u);
+  EXPECT_DOUBLE_EQ(latency.summary().p99_us, 50.0);
+}
+
+}  // namespace
+}  // namespace pf::sim

@@ -1,0 +1,66 @@
+#include <gtest/gtest.h>
+
+#include "lockstep/ack_ledger.hpp"
+#include "lockstep/lookahead.hpp"
+
+namespace pf::lockstep {
+namespace {
+
+constexpr uint64_t kMs = 1'000'000;
+
+TEST(Lookahead, NextFrameOfAPeriodicSensorIsStrictlyLater) {
+  // 100 Hz mocap, no latency: frames at 0, 10, 20 ms.
+  EXPECT_EQ(next_on_grid(0, 10 * kMs, 0), 10 * kMs);
+  EXPECT_EQ(next_on_grid(2 * kMs, 10 * kMs, 0), 10 * kMs);
+  EXPECT_EQ(next_on_grid(10 * kMs, 10 * kMs, 0), 20 * kMs);
+  // 4 ms latency: the pose of frame 0 goes out with the truth at 4 ms.
+  EXPECT_EQ(next_on_grid(0, 10 * kMs, 4 * kMs), 4 * kMs);
+  EXPECT_EQ(next_on_grid(4 * kMs, 10 * kMs, 4 * kMs), 14 * kMs);
+  EXPECT_EQ(next_on_grid(13 * kMs, 10 * kMs, 4 * kMs), 14 * kMs);
+}
+
+TEST(Lookahead, DegenerateGridsStayConservative) {
+  EXPECT_EQ(next_on_grid(5, 0, 0), kAnyStep);
+  EXPECT_EQ(next_on_grid(kNever - 3, 10, 0), kNever);
+  EXPECT_EQ(earliest(7, std::nullopt), 7u);
+  EXPECT_EQ(earliest(7, 3), 3u);
+  EXPECT_EQ(earliest(kNever, 9), 9u);
+}
+
+TEST(AckLedger, SensingIsDueUntilEverySensorHasAnsweredAndUntilItsLookahead) {
+  AckLedger ledger;
+  const std::vector<std::string> sensors{"mocap", "setpoint"};
+  EXPECT_TRUE(ledger.sense_due(sensors, 0));
+  ledger.record("mocap", {0, 1, 10 * kMs});
+  EXPECT_TRUE(ledger.sense_due(sensors, 2 * kMs)) << "the set-point source has not answered";
+  ledger.record("setpoint", {0, 1, 500 * kMs});
+  EXPECT_FALSE(ledger.sense_due(sensors, 2 * kMs));
+  EXPECT_FALSE(ledger.sense_due(sensors, 8 * kMs));
+  EXPECT_TRUE(ledger.sense_due(sensors, 10 * kMs)) << "a mocap frame";
+  EXPECT_EQ(ledger.due(sensors, 10 * kMs), std::vector<std::string>{"mocap"}) << "only the mocap is asked";
+  ledger.record("mocap", {5, 2, 20 * kMs});
+  EXPECT_FALSE(ledger.sense_due(sensors, 10 * kMs + 1));
+  ledger.record("setpoint", {5, 1, kAnyStep});
+  EXPECT_TRUE(ledger.sense_due(sensors, 12 * kMs)) << "a source that cannot tell is asked every step";
+}
+
+TEST(AckLedger, AReSentOlderAnswerChangesNothing) {
+  AckLedger ledger;
+  ledger.record("mocap", {5, 2, 20 * kMs});
+  ledger.record("mocap", {4, 1, 10 * kMs});
+  EXPECT_EQ(ledger.published("mocap"), 2u);
+  EXPECT_TRUE(ledger.answered("mocap", 5));
+  EXPECT_FALSE(ledger.sense_due({"mocap"}, 15 * kMs));
+  EXPECT_EQ(ledger.published("nobody"), 0u);
+}
+
+TEST(AckLedger, SilentListsWhoHasNotAnsweredTheStep) {
+  AckLedger ledger;
+  ledger.record("mocap", {3, 0, 0});
+  ledger.record("controller", {2, 0, 0});
+  EXPECT_EQ(ledger.silent({"mocap", "controller", "logger"}, 3), "controller, logger");
+  EXPECT_EQ(ledger.silent({"mocap"}, 3), "");
+}
+
+}  // namespace
+}  // namespace pf::lockstep
