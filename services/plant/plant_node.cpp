@@ -31,15 +31,6 @@ sim::PlantConfig plant_config(const PlantConfig& c, const sim::LoopTiming& timin
 // lockstep timeouts' rule).
 constexpr double kCommandLatePeriods = 2.5;
 
-// One latency per step of a timed realtime run (up to an hour at 1 kHz); an open-ended run keeps
-// the first ten minutes' worth and counts the rest.
-std::size_t latency_capacity(const PlantConfig& c, const sim::LoopTiming& timing) {
-  if (c.clock == service::ClockMode::Lockstep) return 0;
-  const uint64_t steps =
-      c.duration_s > 0.0 ? timing.steps_for(std::min(c.duration_s, 3600.0)) : timing.steps_for(600.0);
-  return static_cast<std::size_t>(steps + 1);
-}
-
 int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::steady_clock::now().time_since_epoch())
@@ -65,7 +56,7 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
       participant_(common.domain, "pf-plant", service::participant_profile(config.clock)),
       health_(participant_, common.vehicle, "pf-plant"),
       peers_(participant_, common.vehicle),
-      latency_(latency_capacity(config, timing), timing.attitude_period_ns) {
+      latency_(timing.attitude_period_ns) {
   const bool lockstep = config_.clock == service::ClockMode::Lockstep;
   arm_pending_ = lockstep && config_.arm_at_start;
   truth_writer_ = participant_.make_writer<pf::msg::SimTruthPubSubType>(dds::kSimTruth, qos_);

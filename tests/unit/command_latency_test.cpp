@@ -8,7 +8,7 @@ namespace {
 constexpr uint64_t kPeriod = 1'000'000;  // 1 kHz
 
 TEST(CommandLatency, MeasuresPublishedToReceivedAndIgnoresRepeatedAnswers) {
-  CommandLatency latency(100, kPeriod);
+  CommandLatency latency(kPeriod);
   for (uint64_t k = 0; k < 10; ++k) {
     const int64_t sent = static_cast<int64_t>(k * kPeriod);
     latency.published(k * kPeriod, sent);
@@ -23,7 +23,7 @@ TEST(CommandLatency, MeasuresPublishedToReceivedAndIgnoresRepeatedAnswers) {
 }
 
 TEST(CommandLatency, APeriodUnansweredWhenTheNextGoesOutIsMissedAndStreaksAreKept) {
-  CommandLatency latency(100, kPeriod);
+  CommandLatency latency(kPeriod);
   latency.published(0, 0);  // before the controller answers anything: not judged
   latency.published(kPeriod, 1'000'000);
   latency.answered(kPeriod, 1'200'000);
@@ -39,14 +39,24 @@ TEST(CommandLatency, APeriodUnansweredWhenTheNextGoesOutIsMissedAndStreaksAreKep
   EXPECT_DOUBLE_EQ(s.max_us, 4500.0);
 }
 
-TEST(CommandLatency, KeepsNoMoreThanItsCapacityButCountsEverything) {
-  CommandLatency latency(2, kPeriod);
-  for (uint64_t k = 0; k < 5; ++k) {
-    latency.published(k * kPeriod, static_cast<int64_t>(k * kPeriod));
-    latency.answered(k * kPeriod, static_cast<int64_t>(k * kPeriod) + 50'000);
+TEST(CommandLatency, LongLatenciesLandInCoarseBinsAndTheMaximumStaysExact) {
+  CommandLatency latency(kPeriod);
+  const int64_t answers_us[] = {50, 50, 12'345, 2'500'000};
+  for (uint64_t k = 0; k < 4; ++k) {
+    latency.published(k * kPeriod, 0);
+    latency.answered(k * kPeriod, answers_us[k] * 1'000);
   }
-  EXPECT_EQ(latency.summary().answered, 5u);
-  EXPECT_DOUBLE_EQ(latency.summary().p99_us, 50.0);
+  const auto s = latency.summary();
+  EXPECT_EQ(s.answered, 4u);
+  EXPECT_DOUBLE_EQ(s.p50_us, 50.0);
+  EXPECT_DOUBLE_EQ(s.p99_us, 2'500'000.0) << "beyond the last bin: the maximum";
+  EXPECT_DOUBLE_EQ(s.max_us, 2'500'000.0);
+  CommandLatency three(kPeriod);
+  for (uint64_t k = 0; k < 3; ++k) {
+    three.published(k * kPeriod, 0);
+    three.answered(k * kPeriod, 12'345'000);
+  }
+  EXPECT_DOUBLE_EQ(three.summary().p50_us, 12'300.0) << "100 us bins above 10 ms";
 }
 
 }  // namespace
