@@ -31,12 +31,6 @@ sim::PlantConfig plant_config(const PlantConfig& c, const sim::LoopTiming& timin
 // lockstep timeouts' rule).
 constexpr double kCommandLatePeriods = 2.5;
 
-int64_t steady_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 vehicle::SafetyConfig with_late_default(vehicle::SafetyConfig s, const sim::LoopTiming& timing) {
   if (s.command_late_s == 0.0) s.command_late_s = kCommandLatePeriods * timing.attitude_period_s();
   return s;
@@ -67,7 +61,7 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
     if (c.vehicle_id() != common_.vehicle) return;
     if (!lockstep) {
       // Realtime: straight into the vehicle's checks, on the vehicle clock of the step in flight.
-      latency_.answered(c.state_stamp_ns(), steady_ns());
+      latency_.answered(c.state_stamp_ns(), static_cast<int64_t>(service::monotonic_ns()));
       vehicle_.submit(to_command(c), vehicle_now_ns_.load());
       return;
     }
@@ -139,7 +133,8 @@ void PlantNode::publish_state(uint64_t step) {
     imu.orientation(service::to_array(m.orientation));
     imu.omega_body(service::to_array(m.omega_body));
     imu.accel_body(service::to_array(specific_force_body(step, state)));
-    if (config_.clock != service::ClockMode::Lockstep) latency_.published(stamp, steady_ns());
+    if (config_.clock != service::ClockMode::Lockstep)
+      latency_.published(stamp, static_cast<int64_t>(service::monotonic_ns()));
     imu_sent_ = imu_writer_.write(imu);
     if (imu_sent_) ++imu_published_;
   }
