@@ -293,7 +293,9 @@ TEST(StackVehicleCtl, KillMidFlightCutsThrustAtTheNextStep) {
   for (std::size_t i = 0; i < t.rows(); ++i) {
     const uint64_t stamp = t.integer(i, t_stamp);
     const double z = t.number(i, t_z);
-    if (stamp <= *killed_ns) z_at_kill = z;
+    // The controller idles on the same KILL and may zero the thrust a little before the vehicle
+    // cuts, so "flying" is judged at the last thrust before the KILLED status.
+    if (stamp <= *killed_ns && t.number(i, t_thrust) != 0.0) z_at_kill = z;
     if (stamp >= *killed_ns + period_ns && stamp < *rearmed_ns) {
       ++after_kill;
       if (t.number(i, t_thrust) != 0.0 && thrusting++ == 0) {
@@ -304,7 +306,7 @@ TEST(StackVehicleCtl, KillMidFlightCutsThrustAtTheNextStep) {
     if (stamp > *rearmed_ns) z_after_rearm = std::max(z_after_rearm, z);
   }
   ASSERT_TRUE(z_at_kill);
-  EXPECT_GT(*z_at_kill, 0.5) << "the vehicle was not flying when the kill took effect";
+  EXPECT_GT(*z_at_kill, 0.5) << "the vehicle was not flying when the KILL was sent";
   EXPECT_GT(after_kill, 0u) << "no truth recorded between the kill and the new ARM";
   EXPECT_EQ(thrusting, 0u) << "truth samples with thrust after the first KILLED status (" << *killed_ns
                            << " ns) + one period; first at " << first_thrusting;

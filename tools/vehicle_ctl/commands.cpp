@@ -19,6 +19,10 @@ constexpr milliseconds kMatchSettle{250};
 // KILL and ARM are repeated often while unanswered: a KILL must land even if the vehicle's reader
 // matched late, and an ARM must reach a controller whose reader did.
 constexpr milliseconds kFastResend{200};
+// A KILL cannot wait for discovery's pace: the vehicle's reader may match a few hundred ms after
+// the controller's (seen in a test: the plant cut 0.4 s after the controller idled), and each
+// repeat costs one small sample.
+constexpr milliseconds kKillResend{20};
 constexpr milliseconds kResend{1000};
 // `status` without --watch: the controller publishes its status only while its position loop
 // runs, best effort, so it gets this long after the vehicle's.
@@ -95,7 +99,7 @@ ControlReport control(Action action, const Options& o) {
   report.latest = before.vehicle;
   report.sent = link.send(action, o.sender, true);
   const auto sent_at = Clock::now();
-  const auto resend = action == Action::Disarm ? kResend : kFastResend;
+  const auto resend = action == Action::Disarm ? kResend : action == Action::Kill ? kKillResend : kFastResend;
   auto next_send = sent_at + resend;
   // arm: once the vehicle confirmed, the controller gets at least kControllerGraceS to confirm too.
   auto end = deadline;
