@@ -2,16 +2,22 @@
 # so the include root is common/.
 add_library(pf_dds STATIC
   locators.cpp
+  log_rate_limit.cpp
   opaque_type.cpp
   spdp_capture.cpp
   participant.cpp
   profiles.cpp
+  screened_transport.cpp
   shm_startup_warning.cpp
   stop_signal.cpp
   thread_id_cache.cpp)
 target_include_directories(pf_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# The structural check of received RTPS datagrams: no Fast DDS in it, so pf-bench-core can time it.
+add_library(pf_rtps_screen STATIC rtps_screen.cpp)
+target_include_directories(pf_rtps_screen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(pf_rtps_screen PRIVATE pf_warnings)
 target_link_libraries(pf_dds
-  PUBLIC pf_idl fastrtps fastcdr ${CMAKE_DL_LIBS}
+  PUBLIC pf_idl pf_rtps_screen fastrtps fastcdr ${CMAKE_DL_LIBS}
   PRIVATE spdlog::spdlog pf_warnings)
 # Profiles are read from the source tree (no install step); PF_DDS_PROFILES overrides at run time.
 target_compile_definitions(pf_dds PRIVATE

@@ -1,5 +1,6 @@
 #include "dds/participant.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/attributes/PublisherAttributes.h>
 #include <fastrtps/attributes/SubscriberAttributes.h>
@@ -18,6 +19,7 @@
 #include <typeinfo>
 
 #include "dds/locators.hpp"
+#include "dds/screened_transport.hpp"
 #include "dds/shm_startup_warning.hpp"
 #include "dds/spdp_capture.hpp"
 #include "dds/thread_id_cache.hpp"
@@ -96,6 +98,12 @@ Participant::Participant(std::uint32_t domain, std::string node_name, std::strin
     throw DdsError("unknown DDS participant profile '" + profile_ + "' in " + profiles_path());
   }
   qos.name(node_name_);
+  // What arrives over UDP is screened before Fast DDS parses it (see rtps_screen.hpp).
+  for (auto& transport : qos.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(transport)) {
+      transport = std::make_shared<ScreenedUdpDescriptor>(transport);
+    }
+  }
   participant_ = factory->create_participant(domain_, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant '" + node_name_ + "' on domain " + std::to_string(domain_) +
@@ -128,6 +136,7 @@ void Participant::close() {
   }
   // After the handles went inert, so no write can land after the counts were taken.
   write_published_counts();
+  log_screen_summary();
   // A service that ends with the run (lockstep END) would otherwise take its last samples with
   // it: a reliable reader that is behind (a busy recorder) can only be repaired from the
   // writer's history, which deleting the writer destroys. Bounded, so a hung peer cannot keep

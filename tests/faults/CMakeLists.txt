@@ -20,3 +20,11 @@ add_dependencies(pf_realtime_fault_tests pf-plant pf-mocap pf-setpoint pf-contro
 # over shared memory a killed or stopped process left its port mutex held and stalled the others
 # ~1 s, which failed these tests' end states. Label realtime-faults selects them alone.
 gtest_discover_tests(pf_realtime_fault_tests PROPERTIES LABELS realtime-faults TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+
+# Malformed datagrams at every UDP port of every realtime service during a hover (domain 225).
+add_executable(pf_realtime_fuzz_tests realtime_fuzz_test.cpp)
+target_link_libraries(pf_realtime_fuzz_tests PRIVATE pf_realtime_stack pf_test_files GTest::gtest_main
+                      nlohmann_json::nlohmann_json pf_warnings)
+add_dependencies(pf_realtime_fuzz_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-vehicle-ctl
+                 pf-fuzz-rtps)
+gtest_discover_tests(pf_realtime_fuzz_tests PROPERTIES LABELS realtime-faults TIMEOUT 300 DISCOVERY_TIMEOUT 60)

@@ -12,6 +12,7 @@
 #include "control/pbc_config.hpp"
 #include "control/pbc_controller.hpp"
 #include "controller/controller_core.hpp"
+#include "dds/rtps_screen.hpp"
 #include "mcap/writer.hpp"
 #include "sim/plant.hpp"
 
@@ -155,5 +156,28 @@ void McapWrite(benchmark::State& state) {
 BENCHMARK(McapWrite)->Arg(0)->Arg(1)->Arg(2);
 
 }  // namespace
+
+// What every UDP datagram a participant receives costs before Fast DDS parses it: a realtime IMU
+// sample as Fast DDS sends it (INFO_DST, INFO_TS, DATA, its statistics submessage last).
+void RtpsScreen(benchmark::State& state) {
+  std::vector<uint8_t> d = {'R', 'T', 'P', 'S', 2, 3, 0x01, 0x0f};
+  d.resize(20, 0x5a);
+  const auto add = [&d](uint8_t id, uint16_t length) {
+    d.insert(d.end(), {id, 0x01, static_cast<uint8_t>(length & 0xff), static_cast<uint8_t>(length >> 8)});
+    d.resize(d.size() + length, 0);
+  };
+  add(0x0e, 12);
+  add(0x09, 8);
+  add(0x15, 180);
+  add(pf::dds::kStatisticsSubmessageId, 56);
+  std::size_t forwarded = 0;
+  for (auto _ : state) {
+    const auto r = pf::dds::screen_rtps(d.data(), d.size());
+    forwarded += r.forward_size;
+    benchmark::DoNotOptimize(forwarded);
+  }
+  if (forwarded == 0) state.SkipWithError("the screen dropped a well-formed datagram");
+}
+BENCHMARK(RtpsScreen);
 
 BENCHMARK_MAIN();
