@@ -5,6 +5,7 @@ add_library(pf_dds STATIC
   log_rate_limit.cpp
   opaque_type.cpp
   spdp_capture.cpp
+  network_setup.cpp
   participant.cpp
   profiles.cpp
   screened_transport.cpp

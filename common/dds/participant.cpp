@@ -19,6 +19,7 @@
 #include <typeinfo>
 
 #include "dds/locators.hpp"
+#include "dds/network_setup.hpp"
 #include "dds/screened_transport.hpp"
 #include "dds/shm_startup_warning.hpp"
 #include "dds/spdp_capture.hpp"
@@ -80,7 +81,8 @@ constexpr std::uint32_t kMaxDomain = 232;  // highest domain whose RTPS ports fi
 
 }  // namespace
 
-Participant::Participant(std::uint32_t domain, std::string node_name, std::string profile)
+Participant::Participant(std::uint32_t domain, std::string node_name, std::string profile,
+                         std::optional<std::size_t> discovery_server_id)
     : domain_(domain), node_name_(std::move(node_name)), profile_(std::move(profile)) {
   if (domain_ > kMaxDomain) {
     throw DdsError("DDS domain " + std::to_string(domain_) + " out of range 0.." +
@@ -98,6 +100,13 @@ Participant::Participant(std::uint32_t domain, std::string node_name, std::strin
     throw DdsError("unknown DDS participant profile '" + profile_ + "' in " + profiles_path());
   }
   qos.name(node_name_);
+  const NetworkSetup network = network_setup_from_env();
+  if (discovery_server_id) {
+    apply_discovery_server_role(network, *discovery_server_id, qos);
+  } else {
+    apply_network_setup(network, qos);
+  }
+  if (network.kind != NetworkSetup::Kind::Loopback) spdlog::info("DDS network: {}", describe(network));
   // What arrives over UDP is screened before Fast DDS parses it (see rtps_screen.hpp).
   for (auto& transport : qos.transport().user_transports) {
     if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(transport)) {

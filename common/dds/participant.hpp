@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -175,8 +176,12 @@ class Reader {
 class Participant {
  public:
   // Loads the project profiles (ensure_profiles_loaded) and creates the participant from
-  // `profile`. Throws DdsError on a bad domain (valid: 0..232), profile or environment.
-  Participant(std::uint32_t domain, std::string node_name, std::string profile = kDefaultParticipantProfile);
+  // `profile`, on the network the environment chooses (network_setup.hpp; loopback by default).
+  // With `discovery_server_id`, the participant is that Fast DDS discovery server of the lab
+  // network instead of a client (pf-discovery). Throws DdsError on a bad domain (valid: 0..232),
+  // profile or environment.
+  Participant(std::uint32_t domain, std::string node_name, std::string profile = kDefaultParticipantProfile,
+              std::optional<std::size_t> discovery_server_id = std::nullopt);
   ~Participant();
   // Deletes every DDS entity now, so no callback runs after this returns (idempotent). Owners
   // of callback targets call it before those targets are destroyed; handles become inert.

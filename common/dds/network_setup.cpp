@@ -1,0 +1,151 @@
+#include "dds/network_setup.hpp"
+
+#include <arpa/inet.h>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "dds/error.hpp"
+
+namespace pf::dds {
+namespace {
+
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+bool is_ipv4(const std::string& text) {
+  in_addr a{};
+  return inet_pton(AF_INET, text.c_str(), &a) == 1;
+}
+
+std::string value(const char* v) { return v == nullptr ? std::string() : std::string(v); }
+
+NetworkEndpoint parse_endpoint(const std::string& item) {
+  const auto colon = item.rfind(':');
+  const std::string where = "PF_DDS_DISCOVERY_SERVERS entry '" + item + "'";
+  if (colon == std::string::npos) throw DdsError(where + ": expected ADDRESS:PORT");
+  const std::string address = item.substr(0, colon), port_text = item.substr(colon + 1);
+  if (!is_ipv4(address)) throw DdsError(where + ": '" + address + "' is not an IPv4 address");
+  char* end = nullptr;
+  const long port = std::strtol(port_text.c_str(), &end, 10);
+  if (port_text.empty() || *end != '\0' || port < 1 || port > 65535) {
+    throw DdsError(where + ": port '" + port_text + "' is not 1..65535");
+  }
+  return {address, static_cast<uint16_t>(port)};
+}
+
+Locator_t udp_locator(const std::string& address, uint16_t port) {
+  Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(l, address);
+  l.port = port;
+  return l;
+}
+
+// The profile's UDPv4 descriptors, copied with the whitelist narrowed to the lab address.
+void narrow_transports(const std::string& address, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  for (auto& t : qos.transport().user_transports) {
+    if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+      auto copy = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(*udp);
+      copy->interfaceWhiteList = {address};
+      t = copy;
+    }
+  }
+}
+
+void lab_locators(const std::string& address, uint16_t metatraffic_port,
+                  eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(udp_locator(address, metatraffic_port));
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.initialPeersList.clear();
+  // Realtime profiles name their data locator (127.0.0.1); lockstep ones leave it to SHM + whitelist.
+  auto& data = qos.wire_protocol().default_unicast_locator_list;
+  if (!data.empty()) {
+    data.clear();
+    data.push_back(udp_locator(address, 0));
+  }
+  qos.wire_protocol().default_multicast_locator_list.clear();
+}
+
+}  // namespace
+
+NetworkSetup parse_network_setup(const char* network, const char* address, const char* servers) {
+  NetworkSetup s;
+  const std::string n = value(network), a = value(address), list = value(servers);
+  if (n.empty() || n == "loopback") {
+    if (!a.empty() || !list.empty()) {
+      throw DdsError("PF_DDS_ADDRESS / PF_DDS_DISCOVERY_SERVERS are set but PF_DDS_NETWORK is not 'lab'");
+    }
+    return s;
+  }
+  if (n != "lab") throw DdsError("PF_DDS_NETWORK='" + n + "': expected loopback or lab");
+  s.kind = NetworkSetup::Kind::Lab;
+  if (a.empty())
+    throw DdsError("PF_DDS_NETWORK=lab needs PF_DDS_ADDRESS (this host's IPv4 address on the lab network)");
+  if (!is_ipv4(a)) throw DdsError("PF_DDS_ADDRESS='" + a + "' is not an IPv4 address");
+  s.address = a;
+  if (list.empty())
+    throw DdsError("PF_DDS_NETWORK=lab needs PF_DDS_DISCOVERY_SERVERS (ADDRESS:PORT[,ADDRESS:PORT])");
+  std::stringstream items(list);
+  for (std::string item; std::getline(items, item, ',');) s.servers.push_back(parse_endpoint(item));
+  return s;
+}
+
+NetworkSetup network_setup_from_env() {
+  return parse_network_setup(std::getenv("PF_DDS_NETWORK"), std::getenv("PF_DDS_ADDRESS"),
+                             std::getenv("PF_DDS_DISCOVERY_SERVERS"));
+}
+
+void apply_network_setup(const NetworkSetup& setup, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  if (setup.kind == NetworkSetup::Kind::Loopback) return;
+  narrow_transports(setup.address, qos);
+  lab_locators(setup.address, 0, qos);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers.clear();
+  for (std::size_t id = 0; id < setup.servers.size(); ++id) {
+    rtps::RemoteServerAttributes server;
+    rtps::get_server_client_default_guidPrefix(static_cast<int>(id), server.guidPrefix);
+    server.metatrafficUnicastLocatorList.push_back(
+        udp_locator(setup.servers[id].address, setup.servers[id].port));
+    discovery.m_DiscoveryServers.push_back(server);
+  }
+}
+
+void apply_discovery_server_role(const NetworkSetup& setup, std::size_t id,
+                                 eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  if (setup.kind != NetworkSetup::Kind::Lab) throw DdsError("a discovery server needs PF_DDS_NETWORK=lab");
+  if (id >= setup.servers.size()) {
+    throw DdsError("discovery server id " + std::to_string(id) +
+                   " has no entry in PF_DDS_DISCOVERY_SERVERS (" + std::to_string(setup.servers.size()) +
+                   " listed)");
+  }
+  const auto& self = setup.servers[id];
+  if (self.address != setup.address) {
+    throw DdsError("discovery server " + std::to_string(id) + " is listed at " + self.address +
+                   " but PF_DDS_ADDRESS is " + setup.address);
+  }
+  narrow_transports(setup.address, qos);
+  lab_locators(setup.address, self.port, qos);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::SERVER;
+  discovery.m_DiscoveryServers.clear();
+  rtps::GuidPrefix_t prefix;
+  rtps::get_server_client_default_guidPrefix(static_cast<int>(id), prefix);
+  qos.wire_protocol().prefix = prefix;
+}
+
+std::string describe(const NetworkSetup& setup) {
+  if (setup.kind == NetworkSetup::Kind::Loopback) return "loopback";
+  std::string out = "lab " + setup.address + ", discovery servers";
+  for (const auto& s : setup.servers) out += " " + s.address + ":" + std::to_string(s.port);
+  return out;
+}
+
+}  // namespace pf::dds

@@ -1,0 +1,35 @@
+// pf-discovery: a Fast DDS discovery server for the lab network (network_setup.hpp). Created
+// through pf::dds::Participant like every passiflight participant, so it listens on the lab
+// address alone, behind the RTPS screen. Clients list it in PF_DDS_DISCOVERY_SERVERS; a second
+// one (--id 1) makes discovery survive the loss of the first.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+
+#include "dds/app.hpp"
+#include "dds/network_setup.hpp"
+
+int main(int argc, char** argv) {
+  pf::dds::CommonOptions common;
+  std::size_t id = 0;
+  CLI::App app{
+      "pf-discovery: Fast DDS discovery server number --id of the lab network. Needs PF_DDS_NETWORK=lab, "
+      "PF_DDS_ADDRESS (this host's lab address) and PF_DDS_DISCOVERY_SERVERS, whose entry --id is this "
+      "server's ADDRESS:PORT. Runs until SIGINT/SIGTERM."};
+  pf::dds::add_common_options(app, common);
+  app.add_option("--id", id, "Index of this server in PF_DDS_DISCOVERY_SERVERS (0 or 1)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  return pf::dds::guarded_main("pf-discovery", [&] {
+    pf::dds::setup_logging("pf-discovery", common.log_level);
+    const auto network = pf::dds::network_setup_from_env();
+    pf::dds::Participant participant(common.domain, "pf-discovery",
+                                     pf::dds::participant_profile_for(pf::dds::QosSet::Realtime), id);
+    spdlog::info("discovery server {} on {}:{} (domain {})", id, network.servers.at(id).address,
+                 network.servers.at(id).port, common.domain);
+    while (!pf::dds::StopSignal::wait_for(std::chrono::milliseconds(200))) {
+    }
+    spdlog::info("stopping");
+    return 0;
+  });
+}
