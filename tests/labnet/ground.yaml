@@ -1,5 +1,5 @@
-# The ground station of the three-host lab test: discovery server, recorder, controller, set-points,
-# and the ARM once the vehicle is ready.
+# The ground station of the three-host lab test: recorder, controller, set-points, and the ARM
+# once the vehicle is ready. On the lab network the test starts pf-discovery beside it.
 name: lab-ground
 domain: 0
 vehicle: 1
@@ -7,11 +7,9 @@ vars:
   mission: hover
 arm: {when: ready, timeout_s: 60}
 processes:
-  - name: discovery
-    exec: pf-discovery
   - name: logger
     exec: pf-logger
-    args: ["--clock", "realtime", "--format", "mcap"]
+    args: ["--clock", "realtime", "--format", "both"]
   - name: controller
     exec: pf-controller
     args: ["--clock", "realtime", "--profile", "lab"]

@@ -1,0 +1,264 @@
+// Three hosts in network namespaces that this test creates itself (tools/labnet): the mocap PC,
+// the ground station (discovery server, recorder, controller, set-points) and the vehicle, on the
+// lab network (PF_DDS_NETWORK=lab, discovery through pf-discovery). The same three launch files
+// fly once on loopback first, so the two hovers are compared in one run; meanwhile a packet
+// capture on every real interface of the machine must see no RTPS datagram at all.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <linux/if_ether.h>
+#include <linux/if_packet.h>
+#include <net/if.h>
+#include <netinet/ip.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <thread>
+
+#include "csv_table.hpp"
+#include "realtime_stack.hpp"
+#include "test_files.hpp"
+
+namespace pf::test {
+namespace {
+
+using namespace rt;
+constexpr int kLoopbackDomain = 226;
+constexpr int kLabDomain = 227;
+constexpr const char* kFlightSeconds = "16";
+constexpr double kWindowS = 12.0;      // compared from lift-off on
+constexpr double kSettledFromS = 6.0;  // the hover after the climb
+constexpr double kHoverLimitM = 0.1;
+
+// Counts frames carrying an RTPS message (UDP payload starting "RTPS") on one interface of the
+// root namespace, seen in either direction, until stopped.
+class RtpsCapture {
+ public:
+  explicit RtpsCapture(const std::string& interface) : interface_(interface) {
+    fd_ = ::socket(AF_PACKET, SOCK_RAW, htons(ETH_P_ALL));
+    sockaddr_ll at{};
+    at.sll_family = AF_PACKET;
+    at.sll_protocol = htons(ETH_P_ALL);
+    at.sll_ifindex = static_cast<int>(if_nametoindex(interface.c_str()));
+    ok_ = fd_ >= 0 && at.sll_ifindex > 0 && ::bind(fd_, reinterpret_cast<sockaddr*>(&at), sizeof(at)) == 0;
+    if (ok_) thread_ = std::thread([this] { run(); });
+  }
+  ~RtpsCapture() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool ok() const { return ok_; }
+  uint64_t rtps() const { return rtps_; }
+  uint64_t frames() const { return frames_; }
+  const std::string& interface() const { return interface_; }
+
+ private:
+  void run() {
+    std::vector<uint8_t> buf(65536);
+    while (!stop_) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 100) <= 0) continue;
+      const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
+      if (n <= 0) continue;
+      ++frames_;
+      // Ethernet (loopback frames carry a zeroed one too), IPv4, UDP, then the payload.
+      const std::size_t eth = 14;
+      if (static_cast<std::size_t>(n) < eth + 20 || buf[12] != 0x08 || buf[13] != 0x00) continue;
+      const auto* ip = reinterpret_cast<const iphdr*>(buf.data() + eth);
+      if (ip->protocol != IPPROTO_UDP) continue;
+      const std::size_t payload = eth + ip->ihl * 4u + 8u;
+      if (static_cast<std::size_t>(n) >= payload + 4 && std::memcmp(buf.data() + payload, "RTPS", 4) == 0)
+        ++rtps_;
+    }
+  }
+  std::string interface_;
+  int fd_ = -1;
+  bool ok_ = false;
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> rtps_{0}, frames_{0};
+  std::thread thread_;
+};
+
+std::vector<std::string> real_interfaces() {
+  std::vector<std::string> out;
+  for (const auto& entry : std::filesystem::directory_iterator("/sys/class/net")) {
+    const auto name = entry.path().filename().string();
+    if (name != "lo") out.push_back(name);
+  }
+  return out;
+}
+
+struct Hover {
+  double iae = 0.0;          // integral of |p - p_ref| over kWindowS from lift-off [m s]
+  double settled_p95_m = 0;  // 95th percentile distance from the set-point once settled
+  std::size_t samples = 0;
+};
+
+// From the ground station's CSV recording: the hover set-point is (0, 0, 1) throughout.
+Hover analyse(const std::filesystem::path& logger_dir) {
+  const auto t = pf::report::CsvTable::load((logger_dir / "pf_sim_truth.csv").string());
+  const auto stamp = t.column("stamp_ns"), x = t.column("position_x"), y = t.column("position_y"),
+             z = t.column("position_z");
+  Hover h;
+  std::optional<double> lift;
+  double prev = 0.0;
+  std::vector<double> settled;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double s = static_cast<double>(t.integer(i, stamp)) * 1e-9;
+    const double dx = t.number(i, x), dy = t.number(i, y), dz = t.number(i, z) - 1.0;
+    if (!lift && t.number(i, z) > 0.0) lift = prev = s;
+    if (!lift || s - *lift > kWindowS) continue;
+    h.iae += (std::abs(dx) + std::abs(dy) + std::abs(dz)) * (s - prev);
+    prev = s;
+    ++h.samples;
+    if (s - *lift >= kSettledFromS) settled.push_back(std::sqrt(dx * dx + dy * dy + dz * dz));
+  }
+  if (!settled.empty()) {
+    const auto at =
+        settled.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(settled.size() - 1));
+    std::nth_element(settled.begin(), at, settled.end());
+    h.settled_p95_m = *at;
+  }
+  return h;
+}
+
+class Lab {
+ public:
+  Lab() : name_("c" + std::to_string(::getpid() % 10000000)) {}
+  ~Lab() { down(); }
+  bool up(std::string* out) { return run({"up"}, out) == 0; }
+  void down() {
+    if (up_) run({"down"}, nullptr);
+    up_ = false;
+  }
+  std::string addr(const std::string& host) {
+    std::string out;
+    run({"addr", host}, &out);
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    return out;
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  int run(std::vector<std::string> args, std::string* out) {
+    std::vector<std::string> argv = {source("tools/labnet")};
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--name", name_});
+    const auto dir = std::filesystem::temp_directory_path();
+    const auto o = dir / ("labnet-" + name_ + ".out"), e = dir / ("labnet-" + name_ + ".err");
+    const int rc = run_program(argv, o, e, Seconds(60.0));
+    if (args[0] == "up" && rc == 0) up_ = true;
+    if (out) *out = read_file(o) + read_file(e);
+    return rc;
+  }
+  std::string name_;
+  bool up_ = false;
+};
+
+// Starts the three launch files (in the lab's namespaces when `lab` is given), waits for the
+// vehicle's to end the flight, then stops the other two by PID.
+void fly(const std::filesystem::path& dir, int domain, Lab* lab) {
+  std::map<std::string, std::unique_ptr<Process>> launchers;
+  std::filesystem::create_directories(dir);
+  const std::string server = lab ? lab->addr("ground") + ":11811" : "";
+  const auto on = [&](const std::string& host) {
+    return std::vector<std::string>{source("tools/labnet"),
+                                    "exec",
+                                    host,
+                                    "--name",
+                                    lab->name(),
+                                    "--",
+                                    "/usr/bin/env",
+                                    "PF_DDS_NETWORK=lab",
+                                    "PF_DDS_ADDRESS=" + lab->addr(host),
+                                    "PF_DDS_DISCOVERY_SERVERS=" + server};
+  };
+  Process discovery;
+  if (lab) {
+    auto argv = on("ground");
+    argv.insert(argv.end(), {bin("pf-discovery"), "--domain", std::to_string(domain)});
+    ASSERT_TRUE(discovery.spawn(argv, dir / "discovery.log"));
+  }
+  for (const std::string host : {"ground", "mocap", "vehicle"}) {
+    std::vector<std::string> argv;
+    if (lab) argv = on(host);
+    argv.insert(argv.end(), {bin("pf-launch"), source("tests/labnet/" + host + ".yaml"), "--root",
+                             source_root(), "--domain", std::to_string(domain), "--run-dir",
+                             (dir / host).string(), "--var", std::string("duration=") + kFlightSeconds});
+    auto p = std::make_unique<Process>();
+    ASSERT_TRUE(p->spawn(argv, dir / (host + ".launch.out"))) << host;
+    launchers[host] = std::move(p);
+  }
+  const auto vehicle = launchers["vehicle"]->wait(Seconds(120.0));
+  for (const std::string host : {"ground", "mocap"}) {
+    launchers[host]->signal(SIGTERM);
+    const auto st = launchers[host]->wait(Seconds(30.0));
+    EXPECT_TRUE(exited_zero(st)) << host << ": " << (st ? describe_status(*st) : "still running") << "\n"
+                                 << read_file(dir / (host + ".launch.out"));
+  }
+  if (lab) {
+    discovery.signal(SIGTERM);
+    const auto st = discovery.wait(Seconds(10.0));
+    EXPECT_TRUE(exited_zero(st)) << "pf-discovery: " << (st ? describe_status(*st) : "still running") << "\n"
+                                 << read_file(dir / "discovery.log");
+  }
+  ASSERT_TRUE(exited_zero(vehicle)) << (vehicle ? describe_status(*vehicle) : "still running") << "\n"
+                                    << read_file(dir / "vehicle.launch.out")
+                                    << read_file(dir / "ground" / "arm.log");
+}
+
+TEST(LabNetwork, ThreeHostsHoverLikeOneAndNothingLeavesTheNamespaces) {
+  if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
+  const auto dir = fresh_dir("lab-network");
+
+  // Loopback first: the reference flight, and proof that the capture sees RTPS where it flows.
+  Hover single;
+  {
+    RtpsCapture lo("lo");
+    ASSERT_TRUE(lo.ok()) << "AF_PACKET capture on lo: " << std::strerror(errno);
+    ASSERT_NO_FATAL_FAILURE(fly(dir / "loopback", kLoopbackDomain, nullptr));
+    EXPECT_GT(lo.rtps(), 1000u) << "the capture saw no RTPS on lo during a loopback flight";
+    single = analyse(dir / "loopback" / "ground" / "logger");
+  }
+
+  Lab lab;
+  std::string out;
+  ASSERT_TRUE(lab.up(&out)) << out;
+  std::vector<std::unique_ptr<RtpsCapture>> captures;
+  for (const auto& i : real_interfaces()) {
+    captures.push_back(std::make_unique<RtpsCapture>(i));
+    ASSERT_TRUE(captures.back()->ok()) << "AF_PACKET capture on " << i;
+  }
+  ASSERT_NO_FATAL_FAILURE(fly(dir / "lab", kLabDomain, &lab));
+  for (const auto& c : captures) {
+    EXPECT_EQ(c->rtps(), 0u) << c->interface() << " carried RTPS (" << c->frames() << " frames in all)";
+  }
+  lab.down();
+
+  const Hover multi = analyse(dir / "lab" / "ground" / "logger");
+  const auto lab_log = read_file(dir / "lab" / "ground" / "controller.log");
+  EXPECT_NE(lab_log.find("DDS network: lab"), std::string::npos) << lab_log;
+  ASSERT_GT(single.samples, 1000u);
+  ASSERT_GT(multi.samples, 1000u) << "the recorder on the ground station heard the vehicle's truth";
+  RecordProperty("iae_loopback", std::to_string(single.iae));
+  RecordProperty("iae_lab", std::to_string(multi.iae));
+  std::cout << "hover IAE over " << kWindowS << " s from lift-off: loopback " << single.iae
+            << " m s, three hosts " << multi.iae << " m s; settled p95 " << single.settled_p95_m << " / "
+            << multi.settled_p95_m << " m\n";
+  EXPECT_LT(multi.settled_p95_m, kHoverLimitM);
+  EXPECT_NEAR(multi.iae, single.iae, 0.10 * single.iae)
+      << "the three-host hover tracks unlike the loopback one";
+}
+
+}  // namespace
+}  // namespace pf::test
