@@ -134,7 +134,10 @@ void apply_discovery_server_role(const NetworkSetup& setup, std::size_t id,
   narrow_transports(setup.address, qos);
   lab_locators(setup.address, self.port, qos);
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
-  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::SERVER;
+  // BACKUP: a server that keeps its discovery state in a file (server-<prefix>.db in its working
+  // directory) and takes it up again after a restart, so clients that still hold its old sequence
+  // numbers keep listening to it.
+  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::BACKUP;
   discovery.m_DiscoveryServers.clear();
   rtps::GuidPrefix_t prefix;
   rtps::get_server_client_default_guidPrefix(static_cast<int>(id), prefix);

@@ -1,7 +1,7 @@
 // Three hosts in network namespaces that this test creates itself (tools/labnet): the mocap PC,
 // the ground station (discovery server, recorder, controller, set-points) and the vehicle, on the
-// lab network (PF_DDS_NETWORK=lab, discovery through pf-discovery). The same three launch files
-// fly once on loopback first, so the two hovers are compared in one run; meanwhile a packet
+// lab network (services/launch/lab_hover.yaml: discovery through pf-discovery). The same split
+// flies once on loopback first, so the two hovers are compared in one run; meanwhile a packet
 // capture on every real interface of the machine must see no RTPS datagram at all.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -34,6 +35,7 @@ namespace {
 using namespace rt;
 constexpr int kLoopbackDomain = 226;
 constexpr int kLabDomain = 227;
+constexpr int kRestartDomain = 228;
 constexpr const char* kFlightSeconds = "16";
 constexpr double kWindowS = 12.0;      // compared from lift-off on
 constexpr double kSettledFromS = 6.0;  // the hover after the climb
@@ -165,52 +167,41 @@ class Lab {
   bool up_ = false;
 };
 
-// Starts the three launch files (in the lab's namespaces when `lab` is given), waits for the
-// vehicle's to end the flight, then stops the other two by PID.
-void fly(const std::filesystem::path& dir, int domain, Lab* lab) {
+// Starts the three hosts' shares of services/launch/lab_hover.yaml (each inside its namespace
+// when `lab` is given, else all on loopback), waits for the vehicle's to end the flight, then
+// stops the other two by PID.
+void fly(const std::filesystem::path& dir, int domain, Lab* lab, const std::function<void()>& during = {},
+         const std::string& seconds = kFlightSeconds) {
   std::map<std::string, std::unique_ptr<Process>> launchers;
   std::filesystem::create_directories(dir);
-  const std::string server = lab ? lab->addr("ground") + ":11811" : "";
-  const auto on = [&](const std::string& host) {
-    return std::vector<std::string>{source("tools/labnet"),
-                                    "exec",
-                                    host,
-                                    "--name",
-                                    lab->name(),
-                                    "--",
-                                    "/usr/bin/env",
-                                    "PF_DDS_NETWORK=lab",
-                                    "PF_DDS_ADDRESS=" + lab->addr(host),
-                                    "PF_DDS_DISCOVERY_SERVERS=" + server};
-  };
-  Process discovery;
-  if (lab) {
-    auto argv = on("ground");
-    argv.insert(argv.end(), {bin("pf-discovery"), "--domain", std::to_string(domain)});
-    ASSERT_TRUE(discovery.spawn(argv, dir / "discovery.log"));
-  }
+  write_file(dir / "controller.yaml", "failsafe: {pose_timeout_s: 0.3, imu_timeout_s: 0.3}\n");
   for (const std::string host : {"ground", "mocap", "vehicle"}) {
     std::vector<std::string> argv;
-    if (lab) argv = on(host);
-    argv.insert(argv.end(), {bin("pf-launch"), source("tests/labnet/" + host + ".yaml"), "--root",
-                             source_root(), "--domain", std::to_string(domain), "--run-dir",
-                             (dir / host).string(), "--var", std::string("duration=") + kFlightSeconds});
+    if (lab) argv = {source("tools/labnet"), "exec", host, "--name", lab->name(), "--"};
+    argv.insert(argv.end(), {bin("pf-launch"), source("services/launch/lab_hover.yaml"), "--host", host,
+                             "--root", source_root(), "--domain", std::to_string(domain), "--run-dir",
+                             (dir / host).string(), "--var", "duration=" + seconds});
+    // The controller's watchdogs as in the realtime fault tests: a loaded 2-core machine delays an
+    // IMU sample past the shipped 0.05 s now and then, which is not what these tests are about.
+    argv.insert(argv.end(), {"--var", "controller_config=" + (dir / "controller.yaml").string()});
+    if (lab) {
+      for (const std::string h : {"mocap", "ground", "vehicle"}) {
+        argv.insert(argv.end(), {"--var", h + "_addr=" + lab->addr(h)});
+      }
+    } else {
+      argv.insert(argv.end(), {"--var", "network=loopback"});
+    }
     auto p = std::make_unique<Process>();
     ASSERT_TRUE(p->spawn(argv, dir / (host + ".launch.out"))) << host;
     launchers[host] = std::move(p);
   }
+  if (during) during();
   const auto vehicle = launchers["vehicle"]->wait(Seconds(120.0));
   for (const std::string host : {"ground", "mocap"}) {
     launchers[host]->signal(SIGTERM);
     const auto st = launchers[host]->wait(Seconds(30.0));
     EXPECT_TRUE(exited_zero(st)) << host << ": " << (st ? describe_status(*st) : "still running") << "\n"
                                  << read_file(dir / (host + ".launch.out"));
-  }
-  if (lab) {
-    discovery.signal(SIGTERM);
-    const auto st = discovery.wait(Seconds(10.0));
-    EXPECT_TRUE(exited_zero(st)) << "pf-discovery: " << (st ? describe_status(*st) : "still running") << "\n"
-                                 << read_file(dir / "discovery.log");
   }
   ASSERT_TRUE(exited_zero(vehicle)) << (vehicle ? describe_status(*vehicle) : "still running") << "\n"
                                     << read_file(dir / "vehicle.launch.out")
@@ -258,6 +249,86 @@ TEST(LabNetwork, ThreeHostsHoverLikeOneAndNothingLeavesTheNamespaces) {
   EXPECT_LT(multi.settled_p95_m, kHoverLimitM);
   EXPECT_NEAR(multi.iae, single.iae, 0.10 * single.iae)
       << "the three-host hover tracks unlike the loopback one";
+}
+
+// The pid pf-launch logged for one of its processes ("started 'NAME' pid N"), newest first.
+std::optional<pid_t> launched_pid(const std::filesystem::path& launch_log, const std::string& name) {
+  const std::string text = read_file(launch_log), key = "started '" + name + "' pid ";
+  const auto at = text.rfind(key);
+  if (at == std::string::npos) return std::nullopt;
+  return static_cast<pid_t>(std::stol(text.substr(at + key.size())));
+}
+
+// pf-discovery SIGKILLed mid-hover: the matches already made stay, so the flight goes on; pf-launch
+// respawns it (lab_hover.yaml), and a participant that starts afterwards still finds the vehicle.
+TEST(LabNetwork, ADiscoveryServerLostMidFlightChangesNothingAndItsRestartAdmitsLateJoiners) {
+  if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
+  const auto dir = fresh_dir("lab-restart");
+  Lab lab;
+  std::string out;
+  ASSERT_TRUE(lab.up(&out)) << out;
+  // A newcomer on the mocap PC asks for the vehicle: the time until it hears the first status.
+  const auto late_joiner = [&](const std::string& label, double* seconds) {
+    const auto start = Clock::now();
+    const int rc =
+        run_program({source("tools/labnet"), "exec", "mocap", "--name", lab.name(), "--", "/usr/bin/env",
+                     "PF_DDS_NETWORK=lab", "PF_DDS_ADDRESS=" + lab.addr("mocap"),
+                     "PF_DDS_DISCOVERY_SERVERS=" + lab.addr("ground") + ":11811", bin("pf-vehicle-ctl"),
+                     "status", "--timeout", "20", "--domain", std::to_string(kRestartDomain)},
+                    dir / (label + ".out"), dir / (label + ".err"), Seconds(60.0));
+    *seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    return rc;
+  };
+  double before_s = -1.0, after_s = -1.0;
+  int before_rc = -1, after_rc = -1;
+  ASSERT_NO_FATAL_FAILURE(fly(
+      dir, kRestartDomain, &lab,
+      [&] {
+        const auto log = dir / "ground" / "launch.log";
+        // Armed, climbed and settled (the hover's settled window starts 6 s after lift-off).
+        const auto deadline = Clock::now() + Seconds(60.0);
+        while (read_file(log).find("arm: vehicle armed") == std::string::npos && Clock::now() < deadline) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        std::this_thread::sleep_for(std::chrono::seconds(6));
+        before_rc = late_joiner("late-before", &before_s);
+        const auto pid = launched_pid(log, "discovery");
+        ASSERT_TRUE(pid) << read_file(log);
+        ASSERT_EQ(::kill(*pid, SIGKILL), 0) << "pf-discovery pid " << *pid;
+        // pf-launch respawns it 0.5 s later.
+        while (launched_pid(log, "discovery") == pid && Clock::now() < deadline) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        ASSERT_NE(launched_pid(log, "discovery"), pid) << "pf-discovery was not respawned:\n"
+                                                       << read_file(log);
+        after_rc = late_joiner("late-after", &after_s);
+      },
+      "26"));
+  lab.down();
+  EXPECT_EQ(before_rc, 0) << read_file(dir / "late-before.out") << read_file(dir / "late-before.err");
+  EXPECT_EQ(after_rc, 0) << "a participant started after the restart never heard the vehicle:\n"
+                         << read_file(dir / "late-after.out") << read_file(dir / "late-after.err");
+  std::cout << "late joiner's first vehicle status: " << before_s << " s with the first server, " << after_s
+            << " s after its SIGKILL and respawn\n";
+  RecordProperty("late_join_before_s", std::to_string(before_s));
+  RecordProperty("late_join_after_s", std::to_string(after_s));
+  // Bounds a loaded machine holds; the times themselves are printed (issue 12's target: 2 s).
+  EXPECT_LT(after_s, 15.0);
+
+  // No FAILSAFE while the plant ran: the last IMU sample of the run ends every flight in one.
+  const auto truth = pf::report::CsvTable::load((dir / "ground" / "logger" / "pf_sim_truth.csv").string());
+  const uint64_t end_ns = truth.integer(truth.rows() - 1, truth.column("stamp_ns"));
+  const auto status =
+      pf::report::CsvTable::load((dir / "ground" / "logger" / "pf_controller_status.csv").string());
+  const auto mode = status.column("mode"), stamp = status.column("stamp_ns");
+  std::size_t failsafe = 0;
+  for (std::size_t i = 0; i < status.rows(); ++i) {
+    failsafe += status.integer(i, mode) == 2 && status.integer(i, stamp) < end_ns ? 1 : 0;
+  }
+  EXPECT_EQ(failsafe, 0u)
+      << "controller statuses in FAILSAFE during the flight: the server's loss broke the loop";
+  const Hover h = analyse(dir / "ground" / "logger");
+  EXPECT_LT(h.settled_p95_m, kHoverLimitM);
 }
 
 }  // namespace

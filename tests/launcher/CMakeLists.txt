@@ -6,6 +6,7 @@ add_executable(pf_launch_tests
   launcher_dry_run_test.cpp
   substitution_test.cpp
   launcher_arm_test.cpp
+  launcher_network_test.cpp
 )
 target_link_libraries(pf_launch_tests PRIVATE pf_launch_core nlohmann_json::nlohmann_json GTest::gtest_main pf_warnings)
 target_compile_definitions(pf_launch_tests PRIVATE PF_LAUNCH_BINARY="$<TARGET_FILE:pf-launch>")

@@ -62,7 +62,7 @@ void PrintTo(const BadArmCase& c, std::ostream* os) { *os << c.label; }
 std::vector<BadArmCase> bad_arm_cases() {
   return {
       {"UnknownKey", "arm: {when: ready, wait: 3}\nprocesses:\n" + kMarkerProcess,
-       "bad.yaml:1: arm.wait: unknown key 'wait' (known keys: when, timeout_s)"},
+       "bad.yaml:1: arm.wait: unknown key 'wait' (known keys: when, timeout_s, host)"},
       {"WhenNotReady", "arm:\n  when: takeoff\nprocesses:\n" + kMarkerProcess,
        "bad.yaml:2: arm.when: 'takeoff' is not supported (the only value is 'ready'"},
       {"WhenNotAString", "arm:\n  when: [ready]\nprocesses:\n" + kMarkerProcess,

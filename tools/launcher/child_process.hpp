@@ -12,8 +12,9 @@ namespace pf::launch {
 struct SpawnRequest {
   std::string exec_path;
   std::vector<std::string> argv;
-  std::vector<std::pair<std::string, std::string>> extra_env;  // overrides inherited variables of the same name
-  std::string log_path;                                       // stdout and stderr are appended here
+  std::vector<std::pair<std::string, std::string>>
+      extra_env;         // overrides inherited variables of the same name
+  std::string log_path;  // stdout and stderr are appended here
 };
 
 // Returns the child's PID. Throws std::runtime_error (with the errno text) when the log

@@ -30,6 +30,7 @@ inline constexpr const char* kLaunchFileFormat = R"(LAUNCH FILE FORMAT (YAML)
                           #   PF_RT_LOCK_MEMORY); refused by the system -> one warning, runs on
       stop_timeout_s: 5   # default 5; SIGTERM, then SIGKILL after this many seconds
       pass_common: true   # default true; append --domain N (and --vehicle ID if set)
+      host: ground        # with network.hosts: the host it runs on (required there)
   arm: {when: ready, timeout_s: 30}
                           # optional; arm the vehicle once it is ready (realtime stacks, whose
                           #   vehicle rests until an ARM): after every declared process, starts
@@ -42,6 +43,17 @@ inline constexpr const char* kLaunchFileFormat = R"(LAUNCH FILE FORMAT (YAML)
                           #   Its exit never stops the launch; pf-launch logs 'arm: vehicle armed'
                           #   or 'arm: failed (see RUN_DIR/arm.log)', and a failed arm makes the
                           #   exit status 1 (the stack keeps running until it ends as usual).
+  network:                # optional; several hosts, one launch file (default: loopback, one host)
+    kind: lab             # loopback (default) or lab; may be ${var}
+    discovery: ["10.77.0.2:11811"]
+                          # lab: the discovery servers, ADDRESS:PORT, server id = position
+                          #   (run pf-discovery --id N on the host of entry N; a second entry
+                          #   keeps discovery alive when one server is lost)
+    hosts: {mocap: 10.77.0.1, ground: 10.77.0.2, vehicle: 10.77.0.3}
+                          # NAME: ADDRESS; with hosts, every process (and arm) has host: NAME,
+                          #   and pf-launch --host NAME starts only that host's share. On the
+                          #   lab network each gets PF_DDS_NETWORK=lab, PF_DDS_ADDRESS (its
+                          #   host's address) and PF_DDS_DISCOVERY_SERVERS in its environment.
 
   Command line of a process: EXEC ARGS... [--config ABS] [--domain N [--vehicle ID]].
   ${name} is replaced in exec, args, config and env values; an unknown name is an error.

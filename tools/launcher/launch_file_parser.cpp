@@ -17,11 +17,13 @@ namespace {
 constexpr int kMaxDomainId = 232;  // highest domain id for which RTPS port mapping stays valid
 
 // Keys are checked against fixed lists so a typo ("respwan") is refused instead of silently ignored.
-const std::vector<std::string> kTopLevelKeys = {"name", "domain", "vehicle", "vars", "processes", "arm"};
-const std::vector<std::string> kArmKeys = {"when", "timeout_s"};
-const std::vector<std::string> kProcessKeys = {"name",    "exec",        "args", "config",         "required",
-                                               "respawn", "respawn_max", "env",  "stop_timeout_s", "pass_common",
-                                                "realtime"};
+const std::vector<std::string> kTopLevelKeys = {"name",      "domain", "vehicle", "vars",
+                                                "processes", "arm",    "network"};
+const std::vector<std::string> kArmKeys = {"when", "timeout_s", "host"};
+const std::vector<std::string> kNetworkKeys = {"kind", "discovery", "hosts"};
+const std::vector<std::string> kProcessKeys = {"name",           "exec",        "args",        "config",
+                                               "required",       "respawn",     "respawn_max", "env",
+                                               "stop_timeout_s", "pass_common", "realtime",    "host"};
 const std::vector<std::string> kRealtimeKeys = {"fifo_priority", "lock_memory"};
 
 class Reader {
@@ -40,11 +42,16 @@ class Reader {
 
   static std::string describe(const YAML::Node& node) {
     switch (node.Type()) {
-      case YAML::NodeType::Null: return "nothing (null)";
-      case YAML::NodeType::Sequence: return "a list";
-      case YAML::NodeType::Map: return "a mapping";
-      case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
-      default: return "an undefined value";
+      case YAML::NodeType::Null:
+        return "nothing (null)";
+      case YAML::NodeType::Sequence:
+        return "a list";
+      case YAML::NodeType::Map:
+        return "a mapping";
+      case YAML::NodeType::Scalar:
+        return "'" + node.Scalar() + "'";
+      default:
+        return "an undefined value";
     }
   }
 
@@ -102,7 +109,8 @@ class Reader {
     }
     if (used == 0 || used != text.size()) fail(node, path, "expected an integer, got " + describe(node));
     if (value < min || value > max)
-      fail(node, path, "must be between " + std::to_string(min) + " and " + std::to_string(max) + ", got " + text);
+      fail(node, path,
+           "must be between " + std::to_string(min) + " and " + std::to_string(max) + ", got " + text);
     return value;
   }
 
@@ -110,7 +118,8 @@ class Reader {
     double value = 0.0;
     if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value))
       fail(node, path, "expected a number of seconds, got " + describe(node));
-    if (value <= 0.0 || value > 3600.0) fail(node, path, "must be > 0 and <= 3600 seconds, got " + node.Scalar());
+    if (value <= 0.0 || value > 3600.0)
+      fail(node, path, "must be > 0 and <= 3600 seconds, got " + node.Scalar());
     return value;
   }
 
@@ -146,14 +155,16 @@ ProcessSpec parse_process(const Reader& reader, const YAML::Node& node, const st
     if (key == "name") {
       process.name = reader.string_value(value, key_path);
       if (!valid_process_name(process.name))
-        reader.fail(value, key_path, "'" + process.name + "' is not a valid name (use only a-z, 0-9, '_' and '-')");
+        reader.fail(value, key_path,
+                    "'" + process.name + "' is not a valid name (use only a-z, 0-9, '_' and '-')");
       has_name = true;
     } else if (key == "exec") {
       process.exec = reader.sourced(value, key_path);
       if (process.exec.text.empty()) reader.fail(value, key_path, "must not be empty");
       has_exec = true;
     } else if (key == "args") {
-      if (!value.IsSequence()) reader.fail(value, key_path, "expected a list of strings, got " + Reader::describe(value));
+      if (!value.IsSequence())
+        reader.fail(value, key_path, "expected a list of strings, got " + Reader::describe(value));
       for (std::size_t i = 0; i < value.size(); ++i)
         process.args.push_back(reader.sourced(value[i], key_path + "[" + std::to_string(i) + "]"));
     } else if (key == "config") {
@@ -178,8 +189,9 @@ ProcessSpec parse_process(const Reader& reader, const YAML::Node& node, const st
       for (const auto& [rt_key, rt_value] : reader.entries(value, key_path, &kRealtimeKeys)) {
         const std::string rt_path = key_path + "." + rt_key;
         if (rt_key == "fifo_priority") {
-          process.env.emplace_back("PF_RT_FIFO_PRIORITY",
-                                   SourcedString{std::to_string(reader.int_value(rt_value, rt_path, 1, 99)), rt_path});
+          process.env.emplace_back(
+              "PF_RT_FIFO_PRIORITY",
+              SourcedString{std::to_string(reader.int_value(rt_value, rt_path, 1, 99)), rt_path});
         } else {
           process.env.emplace_back("PF_RT_LOCK_MEMORY",
                                    SourcedString{reader.bool_value(rt_value, rt_path) ? "1" : "0", rt_path});
@@ -189,6 +201,8 @@ ProcessSpec parse_process(const Reader& reader, const YAML::Node& node, const st
       process.stop_timeout_s = reader.positive_seconds(value, key_path);
     } else if (key == "pass_common") {
       process.pass_common = reader.bool_value(value, key_path);
+    } else if (key == "host") {
+      process.host = reader.sourced(value, key_path);
     }
   }
   if (!has_name) reader.fail(node, path + ".name", "missing required key");
@@ -211,6 +225,8 @@ ArmSpec parse_arm(const Reader& reader, const YAML::Node& node) {
       has_when = true;
     } else if (key == "timeout_s") {
       arm.timeout_s = reader.positive_seconds(value, key_path);
+    } else if (key == "host") {
+      arm.host = reader.sourced(value, key_path);
     }
   }
   // Required, so that a file says when it arms instead of relying on a default it cannot see.
@@ -218,9 +234,78 @@ ArmSpec parse_arm(const Reader& reader, const YAML::Node& node) {
   return arm;
 }
 
+NetworkSpec parse_network(const Reader& reader, const YAML::Node& node) {
+  NetworkSpec network;
+  network.line = Reader::line_of(node);
+  network.kind_source = SourcedString{"loopback", "network.kind", network.line};
+  for (const auto& [key, value] : reader.entries(node, "network", &kNetworkKeys)) {
+    const std::string key_path = "network." + key;
+    if (key == "kind") {
+      network.kind_source = reader.sourced(value, key_path);
+    } else if (key == "discovery") {
+      if (!value.IsSequence() || value.size() == 0)
+        reader.fail(value, key_path,
+                    "expected a non-empty list of ADDRESS:PORT, got " + Reader::describe(value));
+      for (std::size_t i = 0; i < value.size(); ++i)
+        network.discovery.push_back(reader.sourced(value[i], key_path + "[" + std::to_string(i) + "]"));
+    } else if (key == "hosts") {
+      for (const auto& [host, address] : reader.entries(value, key_path, nullptr)) {
+        if (!valid_launch_name(host)) reader.fail(value, key_path + "." + host, "not a valid host name");
+        network.hosts.emplace_back(host, reader.sourced(address, key_path + "." + host));
+      }
+    }
+  }
+  return network;
+}
+
+bool has_host(const NetworkSpec& network, const std::string& host) {
+  for (const auto& [name, address] : network.hosts) {
+    if (name == host) return true;
+  }
+  return false;
+}
+
+std::string host_names(const NetworkSpec& network) {
+  std::string out;
+  for (const auto& [name, address] : network.hosts) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+// With hosts declared, every process and the ARM say where they run, and only there.
+void check_hosts(const Reader& reader, const YAML::Node& root, const LaunchSpec& spec) {
+  const bool placed = spec.network && !spec.network->hosts.empty();
+  for (std::size_t i = 0; i < spec.processes.size(); ++i) {
+    const auto& p = spec.processes[i];
+    const std::string path = "processes[" + std::to_string(i) + "]";
+    if (placed && !p.host)
+      reader.fail(
+          root["processes"][i], path + ".host",
+          "missing: network.hosts places every process on a host (" + host_names(*spec.network) + ")");
+    if (!placed && p.host)
+      reader.fail(root["processes"][i]["host"], path + ".host",
+                  "names a host, but there is no network.hosts");
+    if (placed && !has_host(*spec.network, p.host->text))
+      reader.fail(root["processes"][i]["host"], path + ".host",
+                  "unknown host '" + p.host->text + "' (network.hosts: " + host_names(*spec.network) + ")");
+  }
+  if (spec.arm) {
+    if (placed && !spec.arm->host)
+      reader.fail(
+          root["arm"], "arm.host",
+          "missing: network.hosts places every process on a host (" + host_names(*spec.network) + ")");
+    if (!placed && spec.arm->host)
+      reader.fail(root["arm"]["host"], "arm.host", "names a host, but there is no network.hosts");
+    if (placed && !has_host(*spec.network, spec.arm->host->text))
+      reader.fail(
+          root["arm"]["host"], "arm.host",
+          "unknown host '" + spec.arm->host->text + "' (network.hosts: " + host_names(*spec.network) + ")");
+  }
+}
+
 LaunchSpec parse_root(const Reader& reader, const YAML::Node& root, const std::string& file_label) {
   LaunchSpec spec;
-  if (!root.IsMap()) reader.fail(root, "", "expected a mapping at the top level, got " + Reader::describe(root));
+  if (!root.IsMap())
+    reader.fail(root, "", "expected a mapping at the top level, got " + Reader::describe(root));
   bool has_processes = false;
   YAML::Node arm_node;
   std::map<std::string, std::size_t> first_index;
@@ -228,7 +313,8 @@ LaunchSpec parse_root(const Reader& reader, const YAML::Node& root, const std::s
     if (key == "name") {
       spec.name = reader.string_value(value, key);
       if (!valid_launch_name(spec.name))
-        reader.fail(value, key, "'" + spec.name + "' is not a valid name (use only letters, digits, '_', '-', '.')");
+        reader.fail(value, key,
+                    "'" + spec.name + "' is not a valid name (use only letters, digits, '_', '-', '.')");
     } else if (key == "domain") {
       spec.domain = static_cast<int>(reader.int_value(value, key, 0, kMaxDomainId));
     } else if (key == "vehicle") {
@@ -253,8 +339,11 @@ LaunchSpec parse_root(const Reader& reader, const YAML::Node& root, const std::s
     } else if (key == "arm") {
       arm_node = value;
       spec.arm = parse_arm(reader, value);
+    } else if (key == "network") {
+      spec.network = parse_network(reader, value);
     }
   }
+  check_hosts(reader, root, spec);
   if (!has_processes) reader.fail(root, "processes", "missing required key");
   if (spec.arm) {
     const auto it = first_index.find(kArmProcessName);
@@ -273,7 +362,8 @@ LaunchSpec parse_root(const Reader& reader, const YAML::Node& root, const std::s
 
 }  // namespace
 
-LaunchSpec parse_launch_text(const std::string& text, const std::string& file_label, const std::string& directory) {
+LaunchSpec parse_launch_text(const std::string& text, const std::string& file_label,
+                             const std::string& directory) {
   const Reader reader(file_label);
   YAML::Node root;
   try {
@@ -281,7 +371,8 @@ LaunchSpec parse_launch_text(const std::string& text, const std::string& file_la
   } catch (const YAML::ParserException& error) {
     const int line = error.mark.line >= 0 ? error.mark.line + 1 : 0;
     std::string where = line > 0 ? "column " + std::to_string(error.mark.column + 1) : "";
-    throw LaunchFileError(file_label, line, "", "YAML syntax error" + (where.empty() ? "" : " at " + where) + ": " + error.msg);
+    throw LaunchFileError(file_label, line, "",
+                          "YAML syntax error" + (where.empty() ? "" : " at " + where) + ": " + error.msg);
   }
   LaunchSpec spec = parse_root(reader, root, file_label);
   spec.file = file_label;

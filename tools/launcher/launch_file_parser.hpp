@@ -13,6 +13,7 @@ LaunchSpec parse_launch_file(const std::string& path);
 
 // Same as parse_launch_file but from text; `file_label` is used in messages and
 // `directory` becomes LaunchSpec::directory.
-LaunchSpec parse_launch_text(const std::string& text, const std::string& file_label, const std::string& directory);
+LaunchSpec parse_launch_text(const std::string& text, const std::string& file_label,
+                             const std::string& directory);
 
 }  // namespace pf::launch

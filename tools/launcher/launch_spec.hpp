@@ -27,6 +27,7 @@ struct ProcessSpec {
   std::vector<std::pair<std::string, SourcedString>> env;  // declared order is kept
   double stop_timeout_s = 5.0;
   bool pass_common = true;
+  std::optional<SourcedString> host;  // `host:`, a name of network.hosts
 };
 
 // The process an `arm:` key adds, and what it runs (resolved like a bare exec name).
@@ -38,6 +39,19 @@ struct ArmSpec {
   std::string when = "ready";  // the only value so far: as soon as the vehicle says it is armable
   double timeout_s = 30.0;
   int line = 0;  // of the `arm` key, for errors about the process it becomes
+  std::optional<SourcedString> host;
+};
+
+// `network:` — where the processes run and how their participants find each other. With hosts,
+// every process names one, and pf-launch --host NAME starts that host's share only. On the lab
+// network each started process gets PF_DDS_NETWORK=lab, PF_DDS_ADDRESS (its host's address) and
+// PF_DDS_DISCOVERY_SERVERS (dds/network_setup.hpp).
+struct NetworkSpec {
+  std::string kind = "loopback";  // or "lab"; may come from a ${var}
+  SourcedString kind_source;
+  std::vector<SourcedString> discovery;                      // ADDRESS:PORT, server id = index
+  std::vector<std::pair<std::string, SourcedString>> hosts;  // name -> address, declared order
+  int line = 0;
 };
 
 struct LaunchSpec {
@@ -49,6 +63,7 @@ struct LaunchSpec {
   std::map<std::string, std::string> vars;
   std::vector<ProcessSpec> processes;
   std::optional<ArmSpec> arm;
+  std::optional<NetworkSpec> network;
 };
 
 }  // namespace pf::launch

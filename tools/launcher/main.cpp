@@ -72,7 +72,9 @@ void print_dry_run(const std::vector<ResolvedProcess>& processes, const fs::path
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"pf-launch: start the processes declared in a YAML launch file, supervise them, stop them in reverse order"};
+  CLI::App app{
+      "pf-launch: start the processes declared in a YAML launch file, supervise them, stop them in reverse "
+      "order"};
   app.footer(kLaunchFileFormat);
   std::string launch_file;
   std::string run_dir_option;
@@ -81,13 +83,18 @@ int main(int argc, char** argv) {
   std::string root_option;
   bool dry_run = false;
   app.add_option("launch_file", launch_file, "YAML launch file")->required();
-  app.add_option("--run-dir", run_dir_option, "where logs and summary.json go (default: runs/<name>-<YYYYmmdd-HHMMSS>)");
+  app.add_option("--run-dir", run_dir_option,
+                 "where logs and summary.json go (default: runs/<name>-<YYYYmmdd-HHMMSS>)");
   app.add_option("--domain", domain, "DDS domain for every process, overrides the file's 'domain'")
       ->check(CLI::Range(0, 232));
   app.add_option("--var", var_options, "KEY=VALUE for ${KEY}; repeatable; overrides the file's 'vars'")
       ->allow_extra_args(false);
-  app.add_option("--root", root_option, "second directory for relative config/exec paths (default: current directory)");
+  app.add_option("--root", root_option,
+                 "second directory for relative config/exec paths (default: current directory)");
   app.add_flag("--dry-run", dry_run, "print the resolved command lines and exit");
+  std::string host_option;
+  app.add_option("--host", host_option,
+                 "start only the processes the file's network.hosts places on this host");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
@@ -107,8 +114,11 @@ int main(int argc, char** argv) {
     }
     options.var_overrides[entry.substr(0, equals)] = entry.substr(equals + 1);
   }
-  options.root_dir = fs::absolute(root_option.empty() ? fs::current_path() : fs::path(root_option)).lexically_normal().string();
+  options.root_dir = fs::absolute(root_option.empty() ? fs::current_path() : fs::path(root_option))
+                         .lexically_normal()
+                         .string();
   options.launcher_dir = launcher_directory();
+  if (!host_option.empty()) options.host = host_option;
 
   LaunchSpec spec;
   std::vector<ResolvedProcess> processes;
@@ -133,7 +143,8 @@ int main(int argc, char** argv) {
   std::error_code ec;
   fs::create_directories(run_dir, ec);
   if (ec) {
-    std::cerr << "pf-launch: cannot create run directory " << run_dir.string() << ": " << ec.message() << "\n";
+    std::cerr << "pf-launch: cannot create run directory " << run_dir.string() << ": " << ec.message()
+              << "\n";
     return kExitFailed;
   }
 
@@ -141,10 +152,12 @@ int main(int argc, char** argv) {
   try {
     log = make_logger((run_dir / "launch.log").string());
   } catch (const spdlog::spdlog_ex& error) {
-    std::cerr << "pf-launch: cannot open " << (run_dir / "launch.log").string() << ": " << error.what() << "\n";
+    std::cerr << "pf-launch: cannot open " << (run_dir / "launch.log").string() << ": " << error.what()
+              << "\n";
     return kExitFailed;
   }
-  log->info("launch '{}' from {} (pid {}), run directory {}", spec.name, spec.file, ::getpid(), run_dir.string());
+  log->info("launch '{}' from {} (pid {}){}, run directory {}", spec.name, spec.file, ::getpid(),
+            options.host ? ", host " + *options.host : std::string(), run_dir.string());
 
   const SupervisorResult result = supervise(processes, run_dir.string(), *log);
   log->info("all processes ended: {}; exit status {}", result.stop_reason, result.exit_status);

@@ -79,7 +79,8 @@ std::string resolve_config(const std::string& config, const LaunchSpec& spec, co
   }
   std::string looked;
   for (const auto& candidate : candidates) looked += (looked.empty() ? "" : ", ") + normalized(candidate);
-  throw LaunchFileError(spec.file, source.line, source.key_path, "config file not found (looked for " + looked + ")");
+  throw LaunchFileError(spec.file, source.line, source.key_path,
+                        "config file not found (looked for " + looked + ")");
 }
 
 void append_common(std::vector<std::string>& argv, const LaunchSpec& spec, int domain) {
@@ -110,6 +111,61 @@ ResolvedProcess arm_process(const ArmSpec& arm, const LaunchSpec& spec, const Re
   return out;
 }
 
+std::string host_list(const NetworkSpec& network) {
+  std::string out;
+  for (const auto& [name, address] : network.hosts) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
+
+// What `network:` and --host give every process started here.
+std::vector<std::pair<std::string, std::string>> network_environment(
+    const LaunchSpec& spec, const ResolveOptions& options, const std::map<std::string, std::string>& vars) {
+  if (!spec.network) {
+    if (options.host)
+      throw LaunchFileError(spec.file, 0, "", "--host " + *options.host + ": the file has no network.hosts");
+    return {};
+  }
+  const NetworkSpec& network = *spec.network;
+  const SourcedString* address = nullptr;
+  if (!network.hosts.empty()) {
+    if (!options.host) {
+      throw LaunchFileError(
+          spec.file, network.line, "network.hosts",
+          "places processes on hosts " + host_list(network) + ": start each with --host NAME");
+    }
+    for (const auto& [name, a] : network.hosts) {
+      if (name == *options.host) address = &a;
+    }
+    if (address == nullptr) {
+      throw LaunchFileError(spec.file, network.line, "network.hosts",
+                            "--host " + *options.host + " is not one of " + host_list(network));
+    }
+  } else if (options.host) {
+    throw LaunchFileError(spec.file, network.line, "network",
+                          "--host " + *options.host + ": the file has no network.hosts");
+  }
+  const std::string kind = expand_vars(network.kind_source, vars, spec.file);
+  if (kind == "loopback") return {};
+  if (kind != "lab") {
+    throw LaunchFileError(spec.file, network.kind_source.line, network.kind_source.key_path,
+                          "'" + kind + "': expected loopback or lab");
+  }
+  if (address == nullptr) {
+    throw LaunchFileError(spec.file, network.line, "network.hosts",
+                          "the lab network needs the address of each host (network.hosts: NAME: ADDRESS)");
+  }
+  if (network.discovery.empty()) {
+    throw LaunchFileError(spec.file, network.line, "network.discovery",
+                          "the lab network needs its discovery servers (a list of ADDRESS:PORT)");
+  }
+  std::string servers;
+  for (const auto& d : network.discovery)
+    servers += (servers.empty() ? "" : ",") + expand_vars(d, vars, spec.file);
+  return {{"PF_DDS_NETWORK", "lab"},
+          {"PF_DDS_ADDRESS", expand_vars(*address, vars, spec.file)},
+          {"PF_DDS_DISCOVERY_SERVERS", servers}};
+}
+
 }  // namespace
 
 std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const ResolveOptions& options) {
@@ -117,9 +173,18 @@ std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const Res
   for (const auto& [key, value] : options.var_overrides) vars[key] = value;
   const int domain = options.domain_override.value_or(spec.domain);
 
+  const std::vector<std::pair<std::string, std::string>> network_env =
+      network_environment(spec, options, vars);
+  const bool placed = spec.network && !spec.network->hosts.empty();
+  const auto here = [&](const std::optional<SourcedString>& host) {
+    return !placed || (host && host->text == *options.host);
+  };
+
   std::vector<ResolvedProcess> resolved;
   for (const ProcessSpec& process : spec.processes) {
+    if (!here(process.host)) continue;
     ResolvedProcess out;
+    out.env = network_env;
     out.name = process.name;
     out.required = process.required;
     out.respawn = process.respawn;
@@ -138,10 +203,14 @@ std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const Res
       out.argv.push_back(resolve_config(config, spec, options, *process.config));
     }
     if (process.pass_common) append_common(out.argv, spec, domain);
-    for (const auto& [key, value] : process.env) out.env.emplace_back(key, expand_vars(value, vars, spec.file));
+    for (const auto& [key, value] : process.env)
+      out.env.emplace_back(key, expand_vars(value, vars, spec.file));
     resolved.push_back(std::move(out));
   }
-  if (spec.arm) resolved.push_back(arm_process(*spec.arm, spec, options, domain));
+  if (spec.arm && here(spec.arm->host)) {
+    resolved.push_back(arm_process(*spec.arm, spec, options, domain));
+    resolved.back().env = network_env;
+  }
   return resolved;
 }
 
@@ -149,8 +218,9 @@ std::string shell_command_line(const std::vector<std::string>& argv) {
   std::string line;
   for (const auto& arg : argv) {
     if (!line.empty()) line += ' ';
-    const bool plain = !arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                                             "0123456789_-+=/.,:@%") == std::string::npos;
+    const bool plain = !arg.empty() && arg.find_first_not_of(
+                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                           "0123456789_-+=/.,:@%") == std::string::npos;
     if (plain) {
       line += arg;
       continue;

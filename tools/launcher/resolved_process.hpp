@@ -17,8 +17,8 @@ enum class ProcessRole { Declared, Arm };
 struct ResolvedProcess {
   std::string name;
   ProcessRole role = ProcessRole::Declared;
-  std::string exec_path;                                  // absolute
-  std::vector<std::string> argv;                          // argv[0] == exec_path
+  std::string exec_path;                                 // absolute
+  std::vector<std::string> argv;                         // argv[0] == exec_path
   std::vector<std::pair<std::string, std::string>> env;  // added on top of the launcher's environment
   bool required = false;
   bool respawn = false;
@@ -29,8 +29,9 @@ struct ResolvedProcess {
 struct ResolveOptions {
   std::optional<int> domain_override;
   std::map<std::string, std::string> var_overrides;
-  std::string root_dir;      // absolute; second place to look for relative config/exec paths
-  std::string launcher_dir;  // absolute; where sibling pf-* executables live
+  std::string root_dir;             // absolute; second place to look for relative config/exec paths
+  std::string launcher_dir;         // absolute; where sibling pf-* executables live
+  std::optional<std::string> host;  // --host: start only this host's processes (network.hosts)
 };
 
 // Expands ${var}, resolves exec and config paths and appends the common arguments. With `arm:`,

@@ -36,17 +36,18 @@ std::string expand_vars(const SourcedString& value, const std::map<std::string, 
     }
     const std::size_t close = text.find('}', i + 2);
     if (close == std::string::npos)
-      throw LaunchFileError(file, value.line, value.key_path,
-                            "unterminated '${' at offset " + std::to_string(i) + " (write '$${' for a literal '${')");
+      throw LaunchFileError(
+          file, value.line, value.key_path,
+          "unterminated '${' at offset " + std::to_string(i) + " (write '$${' for a literal '${')");
     const std::string name = text.substr(i + 2, close - i - 2);
     if (!valid_var_name(name))
       throw LaunchFileError(file, value.line, value.key_path,
                             "invalid variable name '${" + name + "}' at offset " + std::to_string(i));
     const auto found = vars.find(name);
     if (found == vars.end())
-      throw LaunchFileError(file, value.line, value.key_path,
-                            "unknown variable '${" + name + "}' (define it under 'vars:' or pass --var " + name +
-                                "=VALUE)");
+      throw LaunchFileError(
+          file, value.line, value.key_path,
+          "unknown variable '${" + name + "}' (define it under 'vars:' or pass --var " + name + "=VALUE)");
     out += found->second;
     i = close + 1;
   }
