@@ -1,5 +1,6 @@
-# The realtime hover on three hosts of a lab network: the mocap PC, the ground station (discovery
-# server, recorder, controller, set-points, ARM) and the vehicle. Start each host's share there:
+# The realtime hover on three hosts of a lab network: the mocap PC (the second discovery server),
+# the ground station (the first discovery server, recorder, controller, set-points, ARM) and the
+# vehicle. Two servers, so that discovery outlives the loss of either. Start each host's share there:
 #   pf-launch services/launch/lab_hover.yaml --host ground    (on the ground station)
 #   pf-launch services/launch/lab_hover.yaml --host mocap     (on the mocap PC)
 #   pf-launch services/launch/lab_hover.yaml --host vehicle   (on the vehicle's computer)
@@ -20,7 +21,7 @@ vars:
   controller_config: ../controller/controller.yaml
 network:
   kind: ${network}
-  discovery: ["${ground_addr}:${discovery_port}"]
+  discovery: ["${ground_addr}:${discovery_port}", "${mocap_addr}:${discovery_port}"]
   hosts: {mocap: "${mocap_addr}", ground: "${ground_addr}", vehicle: "${vehicle_addr}"}
 arm: {when: ready, timeout_s: 60, host: ground}
 processes:
@@ -44,6 +45,12 @@ processes:
     exec: pf-setpoint
     config: ../setpoint/setpoint.yaml
     args: ["--clock", "realtime", "--mission", "${mission}"]
+  - name: discovery2
+    host: mocap
+    exec: pf-discovery
+    args: ["--id", "1"]
+    respawn: true
+    respawn_max: 100
   - name: mocap
     host: mocap
     exec: pf-mocap

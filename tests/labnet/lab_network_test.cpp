@@ -259,9 +259,11 @@ std::optional<pid_t> launched_pid(const std::filesystem::path& launch_log, const
   return static_cast<pid_t>(std::stol(text.substr(at + key.size())));
 }
 
-// pf-discovery SIGKILLed mid-hover: the matches already made stay, so the flight goes on; pf-launch
-// respawns it (lab_hover.yaml), and a participant that starts afterwards still finds the vehicle.
-TEST(LabNetwork, ADiscoveryServerLostMidFlightChangesNothingAndItsRestartAdmitsLateJoiners) {
+// The two discovery servers of lab_hover.yaml (ground station, mocap PC), lost mid-hover: the matches
+// already made stay, so the flight goes on; with one server stopped (SIGSTOP) a newcomer joins
+// through the other; with the other stopped too and the first SIGKILLed, pf-launch respawns it
+// from its BACKUP state and a newcomer still joins.
+TEST(LabNetwork, DiscoveryServersLostMidFlightChangeNothingAndARestartedOneAdmitsLateJoiners) {
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
   const auto dir = fresh_dir("lab-restart");
   Lab lab;
@@ -279,41 +281,53 @@ TEST(LabNetwork, ADiscoveryServerLostMidFlightChangesNothingAndItsRestartAdmitsL
     *seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return rc;
   };
-  double before_s = -1.0, after_s = -1.0;
-  int before_rc = -1, after_rc = -1;
+  double both_s = -1.0, second_stopped_s = -1.0, restarted_s = -1.0;
+  int both_rc = -1, second_stopped_rc = -1, restarted_rc = -1;
   ASSERT_NO_FATAL_FAILURE(fly(
       dir, kRestartDomain, &lab,
       [&] {
-        const auto log = dir / "ground" / "launch.log";
+        const auto ground_log = dir / "ground" / "launch.log", mocap_log = dir / "mocap" / "launch.log";
         // Armed, climbed and settled (the hover's settled window starts 6 s after lift-off).
         const auto deadline = Clock::now() + Seconds(60.0);
-        while (read_file(log).find("arm: vehicle armed") == std::string::npos && Clock::now() < deadline) {
+        while (read_file(ground_log).find("arm: vehicle armed") == std::string::npos &&
+               Clock::now() < deadline) {
           std::this_thread::sleep_for(std::chrono::milliseconds(100));
         }
         std::this_thread::sleep_for(std::chrono::seconds(6));
-        before_rc = late_joiner("late-before", &before_s);
-        const auto pid = launched_pid(log, "discovery");
-        ASSERT_TRUE(pid) << read_file(log);
-        ASSERT_EQ(::kill(*pid, SIGKILL), 0) << "pf-discovery pid " << *pid;
+        both_rc = late_joiner("late-both", &both_s);
+        const auto second = launched_pid(mocap_log, "discovery2");
+        ASSERT_TRUE(second) << read_file(mocap_log);
+        ASSERT_EQ(::kill(*second, SIGSTOP), 0) << "pf-discovery --id 1, pid " << *second;
+        second_stopped_rc = late_joiner("late-second-stopped", &second_stopped_s);
+        const auto first = launched_pid(ground_log, "discovery");
+        ASSERT_TRUE(first) << read_file(ground_log);
+        ASSERT_EQ(::kill(*first, SIGKILL), 0) << "pf-discovery --id 0, pid " << *first;
         // pf-launch respawns it 0.5 s later.
-        while (launched_pid(log, "discovery") == pid && Clock::now() < deadline) {
+        while (launched_pid(ground_log, "discovery") == first && Clock::now() < deadline) {
           std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
-        ASSERT_NE(launched_pid(log, "discovery"), pid) << "pf-discovery was not respawned:\n"
-                                                       << read_file(log);
-        after_rc = late_joiner("late-after", &after_s);
+        const bool respawned = launched_pid(ground_log, "discovery") != first;
+        if (respawned) restarted_rc = late_joiner("late-restarted", &restarted_s);
+        ::kill(*second, SIGCONT);
+        ASSERT_TRUE(respawned) << "pf-discovery was not respawned:\n" << read_file(ground_log);
       },
-      "26"));
+      "32"));
   lab.down();
-  EXPECT_EQ(before_rc, 0) << read_file(dir / "late-before.out") << read_file(dir / "late-before.err");
-  EXPECT_EQ(after_rc, 0) << "a participant started after the restart never heard the vehicle:\n"
-                         << read_file(dir / "late-after.out") << read_file(dir / "late-after.err");
-  std::cout << "late joiner's first vehicle status: " << before_s << " s with the first server, " << after_s
-            << " s after its SIGKILL and respawn\n";
-  RecordProperty("late_join_before_s", std::to_string(before_s));
-  RecordProperty("late_join_after_s", std::to_string(after_s));
+  for (const auto& [label, rc] : {std::pair<std::string, int>{"late-both", both_rc},
+                                  {"late-second-stopped", second_stopped_rc},
+                                  {"late-restarted", restarted_rc}}) {
+    EXPECT_EQ(rc, 0) << label << ": the newcomer never heard the vehicle:\n"
+                     << read_file(dir / (label + ".out")) << read_file(dir / (label + ".err"));
+  }
+  std::cout << "late joiner's first vehicle status: " << both_s << " s with both servers, "
+            << second_stopped_s << " s with the second stopped, " << restarted_s
+            << " s through the first alone after its SIGKILL and respawn\n";
+  RecordProperty("late_join_both_s", std::to_string(both_s));
+  RecordProperty("late_join_second_stopped_s", std::to_string(second_stopped_s));
+  RecordProperty("late_join_restarted_s", std::to_string(restarted_s));
   // Bounds a loaded machine holds; the times themselves are printed (issue 12's target: 2 s).
-  EXPECT_LT(after_s, 15.0);
+  EXPECT_LT(second_stopped_s, 15.0);
+  EXPECT_LT(restarted_s, 15.0);
 
   // No FAILSAFE while the plant ran: the last IMU sample of the run ends every flight in one.
   const auto truth = pf::report::CsvTable::load((dir / "ground" / "logger" / "pf_sim_truth.csv").string());
