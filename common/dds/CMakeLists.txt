@@ -1,5 +1,7 @@
 # DDS layer (pf_dds) and the service skeleton (pf_app). Headers are included as "dds/<name>.hpp",
 # so the include root is common/.
+# DDS-Security files are checked with OpenSSL before Fast DDS reads them (security_check.hpp).
+find_package(OpenSSL REQUIRED)
 add_library(pf_dds STATIC
   locators.cpp
   log_rate_limit.cpp
@@ -7,6 +9,8 @@ add_library(pf_dds STATIC
   spdp_capture.cpp
   network_setup.cpp
   participant.cpp
+  security_check.cpp
+  security_setup.cpp
   profiles.cpp
   screened_transport.cpp
   shm_startup_warning.cpp
@@ -19,7 +23,7 @@ target_include_directories(pf_rtps_screen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(pf_rtps_screen PRIVATE pf_warnings)
 target_link_libraries(pf_dds
   PUBLIC pf_idl pf_rtps_screen fastrtps fastcdr ${CMAKE_DL_LIBS}
-  PRIVATE spdlog::spdlog pf_warnings)
+  PRIVATE spdlog::spdlog OpenSSL::Crypto pf_warnings)
 # Profiles are read from the source tree (no install step); PF_DDS_PROFILES overrides at run time.
 target_compile_definitions(pf_dds PRIVATE
   PF_DDS_PROFILES_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/profiles.xml")

@@ -21,6 +21,8 @@
 #include "dds/locators.hpp"
 #include "dds/network_setup.hpp"
 #include "dds/screened_transport.hpp"
+#include "dds/security_check.hpp"
+#include "dds/security_setup.hpp"
 #include "dds/shm_startup_warning.hpp"
 #include "dds/spdp_capture.hpp"
 #include "dds/thread_id_cache.hpp"
@@ -107,6 +109,13 @@ Participant::Participant(std::uint32_t domain, std::string node_name, std::strin
     apply_network_setup(network, qos);
   }
   if (network.kind != NetworkSetup::Kind::Loopback) spdlog::info("DDS network: {}", describe(network));
+  const auto security = security_files_from_env(node_name_);
+  if (security) {
+    check_security_files(*security);
+    apply_security(*security, qos);
+    security_identity_ = security->identity;
+    spdlog::info("DDS-Security: identity '{}' ({})", security->identity, security->certificate);
+  }
   // What arrives over UDP is screened before Fast DDS parses it (see rtps_screen.hpp).
   for (auto& transport : qos.transport().user_transports) {
     if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(transport)) {
@@ -116,7 +125,10 @@ Participant::Participant(std::uint32_t domain, std::string node_name, std::strin
   participant_ = factory->create_participant(domain_, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant '" + node_name_ + "' on domain " + std::to_string(domain_) +
-                   " with profile '" + profile_ + "'");
+                   " with profile '" + profile_ + "'" +
+                   (security ? std::string(": DDS-Security refused identity '") + security->identity +
+                                   "' (the fastdds error above says why)"
+                             : std::string()));
   }
   for (const auto& transport : qos.transport().user_transports) {
     if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(transport)) {
@@ -232,7 +244,10 @@ fdds::DataWriter* Participant::create_writer(const std::string& name, const std:
   fdds::DataWriter* writer =
       publisher_->create_datawriter(topic, qos, listener, fdds::StatusMask::publication_matched());
   if (writer == nullptr) {
-    throw DdsError("cannot create DDS writer for topic " + name + " (inconsistent QoS in profile)");
+    throw DdsError("cannot create DDS writer for topic " + name +
+                   (security_identity_.empty() ? std::string(" (inconsistent QoS in profile)")
+                                               : ": the DDS-Security permissions of '" + security_identity_ +
+                                                     "' do not allow publishing it"));
   }
   return writer;
 }
@@ -248,7 +263,10 @@ void Participant::create_reader(const std::string& name, const std::string& prof
   const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
                                                        << fdds::StatusMask::requested_deadline_missed();
   if (subscriber_->create_datareader(topic, qos, listener, mask) == nullptr) {
-    throw DdsError("cannot create DDS reader for topic " + name + " (inconsistent QoS in profile)");
+    throw DdsError("cannot create DDS reader for topic " + name +
+                   (security_identity_.empty() ? std::string(" (inconsistent QoS in profile)")
+                                               : ": the DDS-Security permissions of '" + security_identity_ +
+                                                     "' do not allow reading it"));
   }
 }
 

@@ -291,6 +291,7 @@ class Participant {
   std::uint32_t domain_;
   std::string node_name_;
   std::string profile_;
+  std::string security_identity_;  // empty without DDS-Security
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

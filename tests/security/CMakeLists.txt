@@ -1,0 +1,7 @@
+# DDS-Security, multi-process (tools/security; domains 229 and 230).
+add_executable(pf_security_tests security_test.cpp)
+target_include_directories(pf_security_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/flight_report)
+target_link_libraries(pf_security_tests PRIVATE pf_realtime_stack pf_flight_log pf_test_files GTest::gtest_main
+                      pf_warnings)
+add_dependencies(pf_security_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-vehicle-ctl pf-launch)
+gtest_discover_tests(pf_security_tests PROPERTIES LABELS security TIMEOUT 300 DISCOVERY_TIMEOUT 60)
