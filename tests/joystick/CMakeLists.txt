@@ -10,4 +10,4 @@ target_link_libraries(pf_stick_session_tests PRIVATE pf_realtime_stack pf_flight
                       pf_warnings)
 add_dependencies(pf_stick_session_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-joystick
                  pf-joystick-emulate pf-topic)
-gtest_discover_tests(pf_stick_session_tests PROPERTIES LABELS integration TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(pf_stick_session_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 300)

@@ -6,4 +6,6 @@ target_link_libraries(pf_lab_network_tests PRIVATE pf_realtime_stack pf_flight_l
                       pf_warnings)
 add_dependencies(pf_lab_network_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-vehicle-ctl pf-launch
                  pf-discovery)
-gtest_discover_tests(pf_lab_network_tests PROPERTIES LABELS labnet TIMEOUT 400 DISCOVERY_TIMEOUT 60)
+# RUN_SERIAL: eight realtime processes per flight; beside another realtime flight on 2 cores, the
+# other one is what suffers (the realtime IAE comparisons).
+gtest_discover_tests(pf_lab_network_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS labnet TIMEOUT 400 RUN_SERIAL TRUE)

@@ -7,7 +7,7 @@ add_executable(pf_mcap_tests
   salvage_test.cpp
 )
 target_link_libraries(pf_mcap_tests PRIVATE pf_mcap GTest::gtest_main pf_warnings)
-gtest_discover_tests(pf_mcap_tests PROPERTIES LABELS mcap DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(pf_mcap_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mcap)
 
 # Writes the files the Node reader checks (a test helper, not a product tool).
 add_executable(pf-mcap-interop-writer interop_writer.cpp)

@@ -18,4 +18,5 @@ target_link_libraries(pf_mocap_flight_tests PRIVATE pf_mocap_shell pf_realtime_s
                       pf_warnings)
 add_dependencies(pf_mocap_flight_tests pf-plant pf-mocap pf-mocap-emulator pf-setpoint pf-controller pf-logger
                  pf-vehicle-ctl)
-gtest_discover_tests(pf_mocap_flight_tests PROPERTIES LABELS integration TIMEOUT 400 DISCOVERY_TIMEOUT 60)
+# RUN_SERIAL: realtime flights compared by IAE to 10 %; one failed once beside the other long tests.
+gtest_discover_tests(pf_mocap_flight_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL TRUE)

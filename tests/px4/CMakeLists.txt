@@ -10,7 +10,7 @@ add_executable(pf_px4_flight_tests px4_flight_test.cpp)
 target_link_libraries(pf_px4_flight_tests PRIVATE pf_realtime_stack pf_flight_log pf_test_files nlohmann_json::nlohmann_json
                       GTest::gtest_main pf_warnings)
 add_dependencies(pf_px4_flight_tests ${PF_PX4_FLIGHT_DEPS})
-gtest_discover_tests(pf_px4_flight_tests PROPERTIES LABELS integration TIMEOUT 400 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(pf_px4_flight_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 400)
 
 # The square against the direct simulation (domains 221..222): alone, because a 5 % comparison of two
 # realtime flights must not share the two cores with other realtime tests.
@@ -18,4 +18,4 @@ add_executable(pf_px4_square_tests px4_square_test.cpp)
 target_link_libraries(pf_px4_square_tests PRIVATE pf_realtime_stack pf_flight_log pf_test_files nlohmann_json::nlohmann_json
                       GTest::gtest_main pf_warnings)
 add_dependencies(pf_px4_square_tests ${PF_PX4_FLIGHT_DEPS})
-gtest_discover_tests(pf_px4_square_tests PROPERTIES LABELS integration TIMEOUT 400 DISCOVERY_TIMEOUT 60 RUN_SERIAL TRUE)
+gtest_discover_tests(pf_px4_square_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL TRUE)

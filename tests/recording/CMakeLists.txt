@@ -12,4 +12,4 @@ target_compile_definitions(pf_recording_tests PRIVATE
 add_dependencies(pf_recording_tests pf-launch pf-logger pf-plant pf-mocap pf-setpoint pf-controller pf-bag)
 # Parallel with the other tests is fine: these flights run with the plant's recorder window
 # (--end-ack-from logger), so a logger starved of CPU slows the run instead of losing samples.
-gtest_discover_tests(pf_recording_tests PROPERTIES LABELS integration TIMEOUT 900 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(pf_recording_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 900)

@@ -11,4 +11,4 @@ add_executable(pf_replay_tests
 target_include_directories(pf_replay_tests PRIVATE ${PF_REPLAY_TEST_DIR})
 target_link_libraries(pf_replay_tests PRIVATE pf_app pf_test_files pf_mcap pf_logger_core GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
 add_dependencies(pf_replay_tests pf-bag-play pf-topic pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-launch)
-gtest_discover_tests(pf_replay_tests PROPERTIES LABELS integration TIMEOUT 900 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(pf_replay_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 900)
