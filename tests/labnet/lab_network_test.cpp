@@ -26,6 +26,7 @@
 #include <thread>
 
 #include "csv_table.hpp"
+#include "lab_harness.hpp"
 #include "realtime_stack.hpp"
 #include "test_files.hpp"
 
@@ -133,39 +134,6 @@ Hover analyse(const std::filesystem::path& logger_dir) {
   }
   return h;
 }
-
-class Lab {
- public:
-  Lab() : name_("c" + std::to_string(::getpid() % 10000000)) {}
-  ~Lab() { down(); }
-  bool up(std::string* out) { return run({"up"}, out) == 0; }
-  void down() {
-    if (up_) run({"down"}, nullptr);
-    up_ = false;
-  }
-  std::string addr(const std::string& host) {
-    std::string out;
-    run({"addr", host}, &out);
-    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-    return out;
-  }
-  const std::string& name() const { return name_; }
-
- private:
-  int run(std::vector<std::string> args, std::string* out) {
-    std::vector<std::string> argv = {source("tools/labnet")};
-    argv.insert(argv.end(), args.begin(), args.end());
-    argv.insert(argv.end(), {"--name", name_});
-    const auto dir = std::filesystem::temp_directory_path();
-    const auto o = dir / ("labnet-" + name_ + ".out"), e = dir / ("labnet-" + name_ + ".err");
-    const int rc = run_program(argv, o, e, Seconds(60.0));
-    if (args[0] == "up" && rc == 0) up_ = true;
-    if (out) *out = read_file(o) + read_file(e);
-    return rc;
-  }
-  std::string name_;
-  bool up_ = false;
-};
 
 // Starts the three hosts' shares of services/launch/lab_hover.yaml (each inside its namespace
 // when `lab` is given, else all on loopback), waits for the vehicle's to end the flight, then
