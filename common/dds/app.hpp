@@ -17,12 +17,11 @@
 //       });
 //   }
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "dds/participant.hpp"
 #include "dds/stop_signal.hpp"
@@ -32,14 +31,17 @@
 namespace pf::dds {
 
 struct CommonOptions {
-    std::string config_path;
-    std::uint32_t domain = 0;
-    std::uint32_t vehicle = 1;
-    std::string log_level = "info";
+  std::string config_path;
+  std::uint32_t domain = 0;
+  std::uint32_t vehicle = 1;
+  std::string log_level = "info";
 };
 
-// --config FILE, --domain N (0..232), --vehicle ID, --log-level trace|debug|info|warn|error.
+// --config FILE, --domain N (0..232), --vehicle ID, --log-level trace|debug|info|warn|error, and
+// the security options below.
 void add_common_options(CLI::App& app, CommonOptions& options);
+// --security DIR (PF_DDS_SECURITY) and --identity NAME (PF_DDS_IDENTITY), for tools without the rest.
+void add_security_options(CLI::App& app);
 
 // Replaces spdlog's default logger by one that writes to stderr with `process_name` in every
 // line, and forwards Fast DDS's own log into it. Throws std::invalid_argument on an unknown level.
@@ -54,17 +56,17 @@ int guarded_main(const std::string& process_name, const std::function<int()>& bo
 // Publishes pf::msg::NodeHealth for (vehicle, node) on pf/health (transient_local, so late
 // subscribers see the current state).
 class HealthPublisher {
-public:
-    HealthPublisher(Participant& participant, std::uint32_t vehicle, std::string node);
-    // Publishes immediately with this process's pid and a CLOCK_REALTIME stamp. `detail` is cut
-    // to the IDL bound (256 characters). Returns false if DDS refused the sample.
-    bool set(std::uint8_t state, const std::string& detail);
-    std::uint8_t state() const;
+ public:
+  HealthPublisher(Participant& participant, std::uint32_t vehicle, std::string node);
+  // Publishes immediately with this process's pid and a CLOCK_REALTIME stamp. `detail` is cut
+  // to the IDL bound (256 characters). Returns false if DDS refused the sample.
+  bool set(std::uint8_t state, const std::string& detail);
+  std::uint8_t state() const;
 
-private:
-    Writer<pf::msg::NodeHealth> writer_;
-    mutable std::mutex mutex_;
-    pf::msg::NodeHealth message_;
+ private:
+  Writer<pf::msg::NodeHealth> writer_;
+  mutable std::mutex mutex_;
+  pf::msg::NodeHealth message_;
 };
 
 }  // namespace pf::dds

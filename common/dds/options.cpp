@@ -18,12 +18,21 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--log-level", options.log_level, "log level")
       ->check(CLI::IsMember(std::vector<std::string>{"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
-  // Every participant of the process reads it (security_setup.hpp), so it travels as the variable.
+  add_security_options(app);
+}
+
+void add_security_options(CLI::App& app) {
+  // Every participant of the process reads them (security_setup.hpp), so they travel as variables.
   app.add_option_function<std::string>(
          "--security", [](const std::string& dir) { ::setenv("PF_DDS_SECURITY", dir.c_str(), 1); },
          "DDS-Security directory from tools/security init (same as PF_DDS_SECURITY=DIR)")
       ->type_name("DIR")
       ->check(CLI::ExistingDirectory);
+  app.add_option_function<std::string>(
+         "--identity", [](const std::string& name) { ::setenv("PF_DDS_IDENTITY", name.c_str(), 1); },
+         "with --security: the identity of DIR/identities/ to use (same as PF_DDS_IDENTITY; default: the "
+         "program's own, e.g. pf-topic)")
+      ->type_name("NAME");
 }
 
 }  // namespace pf::dds

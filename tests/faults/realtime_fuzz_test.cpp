@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "realtime_stack.hpp"
@@ -20,6 +22,7 @@ using namespace rt;
 using namespace std::chrono_literals;
 
 constexpr int kDomain = 225;
+constexpr int kSecureDomain = 232;
 constexpr Seconds kStateTimeout{30.0};
 constexpr double kHoverLimitM = 0.1;
 constexpr uint64_t kDatagrams = 100000;
@@ -42,16 +45,55 @@ double percentile95(std::vector<double> d) {
   return *at;
 }
 
-TEST(RealtimeFuzz, MalformedDatagramsAtEveryPortDuringAHover) {
-  const auto dir = fresh_dir("rt-fuzz");
+// Sets a variable of this process for the lifetime of the guard (children spawned meanwhile inherit it).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      ::setenv(name_, old_->c_str(), 1);
+    else
+      ::unsetenv(name_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+// `secure`: a fresh tools/security PKI for the run; every service authenticates and encrypts, and
+// this test's observer reads as pf-topic.
+void fuzz_hover(const std::string& label, int domain, bool secure) {
+  const auto dir = fresh_dir(label);
   write_file(dir / "controller.yaml", kControllerConfig);
+  std::optional<ScopedEnv> security;
+  if (secure) {
+    const auto sec = dir / "sec";
+    ASSERT_EQ(run_program({source("tools/security"), "init", sec.string()}, dir / "init.out",
+                          dir / "init.err", Seconds(120.0)),
+              0)
+        << read_file(dir / "init.err");
+    security.emplace("PF_DDS_SECURITY", sec.string());
+  }
   StackOptions o;
   o.dir = dir;
   o.bin_dir = std::filesystem::path(bin(""));
-  o.domain = kDomain;
+  o.domain = domain;
   o.controller_config = (dir / "controller.yaml").string();
   o.plant_duration_s = 240.0;
-  Observer observer(kDomain);
+  std::unique_ptr<Observer> observer_owner;
+  {
+    // Only the observer's participant takes that identity; the services take their own.
+    std::optional<ScopedEnv> identity;
+    if (secure) identity.emplace("PF_DDS_IDENTITY", "pf-topic");
+    observer_owner = std::make_unique<Observer>(domain);
+  }
+  Observer& observer = *observer_owner;
   RealtimeStack stack(o);
   const auto alive = [&] { return stack.dead().empty(); };
   const auto dead = [&] {
@@ -112,7 +154,19 @@ TEST(RealtimeFuzz, MalformedDatagramsAtEveryPortDuringAHover) {
     EXPECT_LE(lines_of(log), kLogLineLimit) << log << " grew with the flood";
     EXPECT_NE(read_file(log).find("malformed RTPS datagram"), std::string::npos)
         << log << ": the screen never reported a drop, so the datagrams did not reach " << name(svc);
+    if (secure) {
+      EXPECT_NE(read_file(log).find("DDS-Security: identity"), std::string::npos)
+          << log << " ran without security";
+    }
   }
+}
+
+TEST(RealtimeFuzz, MalformedDatagramsAtEveryPortDuringAHover) { fuzz_hover("rt-fuzz", kDomain, false); }
+
+// The same with DDS-Security on: what passes the screen meets the security plugins, and the flood
+// still kills, wedges and floods the log of nobody.
+TEST(RealtimeFuzz, MalformedDatagramsAtEveryPortDuringASecureHover) {
+  fuzz_hover("rt-fuzz-secure", kSecureDomain, true);
 }
 
 }  // namespace

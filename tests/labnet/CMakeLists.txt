@@ -1,5 +1,5 @@
 # Multi-host tests in network namespaces this suite creates itself (tools/labnet; needs root).
-# Domains 226..228.
+# Domains 223 and 226..228.
 add_executable(pf_lab_network_tests lab_network_test.cpp)
 target_include_directories(pf_lab_network_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/flight_report)
 target_link_libraries(pf_lab_network_tests PRIVATE pf_realtime_stack pf_flight_log pf_test_files GTest::gtest_main

@@ -20,9 +20,11 @@ class Lab {
   Lab& operator=(const Lab&) = delete;
 
   // `emulate`: hosts whose link is carried by pf-linkem (delay and loss without netem).
-  bool up(std::string* out, const std::string& emulate = "") {
+  // `hosts`: the namespaces to make (labnet's default: mocap ground vehicle).
+  bool up(std::string* out, const std::string& emulate = "", const std::string& hosts = "") {
     std::vector<std::string> args = {"up"};
     if (!emulate.empty()) args.insert(args.end(), {"--emulate", emulate});
+    if (!hosts.empty()) args.insert(args.end(), {"--hosts", hosts});
     return run(args, out) == 0;
   }
   // What `down` printed: pf-linkem's per-direction counts among it.

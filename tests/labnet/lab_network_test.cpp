@@ -1,7 +1,7 @@
 // Three hosts in network namespaces that this test creates itself (tools/labnet): the mocap PC,
 // the ground station (discovery server, recorder, controller, set-points) and the vehicle, on the
 // lab network (services/launch/lab_hover.yaml: discovery through pf-discovery). The same split
-// flies once on loopback first, so the two hovers are compared in one run; meanwhile a packet
+// flies once on loopback first, so the two hovers and squares are compared in one run; meanwhile a packet
 // capture on every real interface of the machine must see no RTPS datagram at all.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -27,6 +27,7 @@
 
 #include "csv_table.hpp"
 #include "lab_harness.hpp"
+#include "passiflightPubSubTypes.h"
 #include "realtime_stack.hpp"
 #include "test_files.hpp"
 
@@ -37,6 +38,7 @@ using namespace rt;
 constexpr int kLoopbackDomain = 226;
 constexpr int kLabDomain = 227;
 constexpr int kRestartDomain = 228;
+constexpr int kSecureDomain = 223;
 constexpr const char* kFlightSeconds = "16";
 constexpr double kWindowS = 12.0;      // compared from lift-off on
 constexpr double kSettledFromS = 6.0;  // the hover after the climb
@@ -107,7 +109,7 @@ struct Hover {
   std::size_t samples = 0;
 };
 
-// From the ground station's CSV recording: the hover set-point is (0, 0, 1) throughout.
+// From the ground station's CSV recording: the hover set-point is (0, 0, 1) until the first corner.
 Hover analyse(const std::filesystem::path& logger_dir) {
   const auto t = pf::report::CsvTable::load((logger_dir / "pf_sim_truth.csv").string());
   const auto stamp = t.column("stamp_ns"), x = t.column("position_x"), y = t.column("position_y"),
@@ -135,23 +137,80 @@ Hover analyse(const std::filesystem::path& logger_dir) {
   return h;
 }
 
+// The hold, then the paper's square: its first corner 20 s after the set-point publisher started,
+// so the hover (12 s from lift-off) is over before it on a loaded machine too.
+constexpr double kSquareS = 20.0;  // four corners, 5 s each
+constexpr const char* kSquareFlightSeconds = "44";
+const char* const kHoldThenSquare = R"(name: hold-then-square
+duration_s: 40
+waypoints:
+  - {t: 0,  position: [0, 0, 1]}
+  - {t: 20, position: [1, 0, 1]}
+  - {t: 25, position: [1, 1, 1]}
+  - {t: 30, position: [0, 1, 1]}
+  - {t: 35, position: [0, 0, 1]}
+)";
+
+struct Square {
+  double iae = 0.0;      // integral of the controller's |position error| over the four corners [m s]
+  double start_s = 0.0;  // vehicle time of the first corner
+  std::size_t samples = 0;
+};
+
+// From the controller's statuses (vehicle time, like the truth): the set-point it tracked and its
+// error, from the first corner on. Corner times differ between runs; errors relative to them do not.
+Square analyse_square(const std::filesystem::path& logger_dir) {
+  const auto t = pf::report::CsvTable::load((logger_dir / "pf_controller_status.csv").string());
+  const auto stamp = t.column("stamp_ns"), mode = t.column("mode"), rx = t.column("reference_position_x"),
+             ex = t.column("position_error_x"), ey = t.column("position_error_y"),
+             ez = t.column("position_error_z");
+  Square q;
+  std::optional<double> start;
+  double prev = 0.0;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double s = static_cast<double>(t.integer(i, stamp)) * 1e-9;
+    if (!start && t.integer(i, mode) == 1 && t.number(i, rx) > 0.5) start = prev = s;
+    if (!start || s - *start > kSquareS) continue;
+    q.iae += (std::abs(t.number(i, ex)) + std::abs(t.number(i, ey)) + std::abs(t.number(i, ez))) * (s - prev);
+    prev = s;
+    ++q.samples;
+  }
+  q.start_s = start.value_or(0.0);
+  return q;
+}
+
+// Vehicle time of lift-off, from the truth.
+double lift_off_s(const std::filesystem::path& logger_dir) {
+  const auto t = pf::report::CsvTable::load((logger_dir / "pf_sim_truth.csv").string());
+  const auto stamp = t.column("stamp_ns"), z = t.column("position_z");
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.number(i, z) > 0.0) return static_cast<double>(t.integer(i, stamp)) * 1e-9;
+  }
+  return -1.0;
+}
+
 // Starts the three hosts' shares of services/launch/lab_hover.yaml (each inside its namespace
 // when `lab` is given, else all on loopback), waits for the vehicle's to end the flight, then
 // stops the other two by PID.
+// `env` (VAR=value) goes to every host's launcher, so to every process of the stack.
 void fly(const std::filesystem::path& dir, int domain, Lab* lab, const std::function<void()>& during = {},
-         const std::string& seconds = kFlightSeconds) {
+         const std::string& seconds = kFlightSeconds, const std::string& mission = "hover",
+         const std::vector<std::string>& env = {}) {
   std::map<std::string, std::unique_ptr<Process>> launchers;
   std::filesystem::create_directories(dir);
   write_file(dir / "controller.yaml", "failsafe: {pose_timeout_s: 0.3, imu_timeout_s: 0.3}\n");
   for (const std::string host : {"ground", "mocap", "vehicle"}) {
     std::vector<std::string> argv;
     if (lab) argv = {source("tools/labnet"), "exec", host, "--name", lab->name(), "--"};
+    argv.push_back("/usr/bin/env");
+    argv.insert(argv.end(), env.begin(), env.end());
     argv.insert(argv.end(), {bin("pf-launch"), source("services/launch/lab_hover.yaml"), "--host", host,
                              "--root", source_root(), "--domain", std::to_string(domain), "--run-dir",
                              (dir / host).string(), "--var", "duration=" + seconds});
     // The controller's watchdogs as in the realtime fault tests: a loaded 2-core machine delays an
     // IMU sample past the shipped 0.05 s now and then, which is not what these tests are about.
     argv.insert(argv.end(), {"--var", "controller_config=" + (dir / "controller.yaml").string()});
+    argv.insert(argv.end(), {"--var", "mission=" + mission});
     if (lab) {
       for (const std::string h : {"mocap", "ground", "vehicle"}) {
         argv.insert(argv.end(), {"--var", h + "_addr=" + lab->addr(h)});
@@ -176,16 +235,19 @@ void fly(const std::filesystem::path& dir, int domain, Lab* lab, const std::func
                                     << read_file(dir / "ground" / "arm.log");
 }
 
-TEST(LabNetwork, ThreeHostsHoverLikeOneAndNothingLeavesTheNamespaces) {
+TEST(LabNetwork, ThreeHostsFlyTheHoverAndTheSquareLikeOneAndNothingLeavesTheNamespaces) {
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
   const auto dir = fresh_dir("lab-network");
+  const auto mission = dir / "hold_then_square.yaml";
+  write_file(mission, kHoldThenSquare);
 
   // Loopback first: the reference flight, and proof that the capture sees RTPS where it flows.
   Hover single;
   {
     RtpsCapture lo("lo");
     ASSERT_TRUE(lo.ok()) << "AF_PACKET capture on lo: " << std::strerror(errno);
-    ASSERT_NO_FATAL_FAILURE(fly(dir / "loopback", kLoopbackDomain, nullptr));
+    ASSERT_NO_FATAL_FAILURE(
+        fly(dir / "loopback", kLoopbackDomain, nullptr, {}, kSquareFlightSeconds, mission));
     EXPECT_GT(lo.rtps(), 1000u) << "the capture saw no RTPS on lo during a loopback flight";
     single = analyse(dir / "loopback" / "ground" / "logger");
   }
@@ -198,7 +260,7 @@ TEST(LabNetwork, ThreeHostsHoverLikeOneAndNothingLeavesTheNamespaces) {
     captures.push_back(std::make_unique<RtpsCapture>(i));
     ASSERT_TRUE(captures.back()->ok()) << "AF_PACKET capture on " << i;
   }
-  ASSERT_NO_FATAL_FAILURE(fly(dir / "lab", kLabDomain, &lab));
+  ASSERT_NO_FATAL_FAILURE(fly(dir / "lab", kLabDomain, &lab, {}, kSquareFlightSeconds, mission));
   for (const auto& c : captures) {
     EXPECT_EQ(c->rtps(), 0u) << c->interface() << " carried RTPS (" << c->frames() << " frames in all)";
   }
@@ -217,6 +279,24 @@ TEST(LabNetwork, ThreeHostsHoverLikeOneAndNothingLeavesTheNamespaces) {
   EXPECT_LT(multi.settled_p95_m, kHoverLimitM);
   EXPECT_NEAR(multi.iae, single.iae, 0.10 * single.iae)
       << "the three-host hover tracks unlike the loopback one";
+
+  for (const auto& run : {"loopback", "lab"}) {
+    const auto logger = dir / run / "ground" / "logger";
+    const double lift = lift_off_s(logger), corner = analyse_square(logger).start_s;
+    ASSERT_GT(lift, 0.0) << run;
+    ASSERT_GT(corner, 0.0) << run << ": no corner of the square in the controller's statuses";
+    ASSERT_GE(corner, lift + kWindowS) << run << ": the first corner came before the hover's window was over";
+  }
+  const Square single_square = analyse_square(dir / "loopback" / "ground" / "logger");
+  const Square multi_square = analyse_square(dir / "lab" / "ground" / "logger");
+  ASSERT_GT(single_square.samples, 1000u);
+  ASSERT_GT(multi_square.samples, 1000u);
+  RecordProperty("square_iae_loopback", std::to_string(single_square.iae));
+  RecordProperty("square_iae_lab", std::to_string(multi_square.iae));
+  std::cout << "square IAE over its " << kSquareS << " s: loopback " << single_square.iae
+            << " m s, three hosts " << multi_square.iae << " m s\n";
+  EXPECT_NEAR(multi_square.iae, single_square.iae, 0.10 * single_square.iae)
+      << "the three-host square tracks unlike the loopback one";
 }
 
 // The pid pf-launch logged for one of its processes ("started 'NAME' pid N"), newest first.
@@ -312,6 +392,87 @@ TEST(LabNetwork, DiscoveryServersLostMidFlightChangeNothingAndNewcomersJoinThrou
       << "controller statuses in FAILSAFE during the flight: the server's loss broke the loop";
   const Hover h = analyse(dir / "ground" / "logger");
   EXPECT_LT(h.settled_p95_m, kHoverLimitM);
+}
+
+// DDS-Security across the lab: the three hosts fly the hover with every participant authenticated
+// and encrypted (discovery servers included), while a fourth host on the same bridge, a rogue
+// without credentials, listens and tries a KILL through the discovery server. A credentialed
+// pf-topic on that rogue host hears the vehicle, so the rogue was on a working network.
+TEST(LabNetwork, SecureAcrossHostsARogueHostHearsNothingAndKillsNothing) {
+  if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
+  const auto dir = fresh_dir("lab-secure");
+  const auto sec = dir / "sec";
+  ASSERT_EQ(run_program({source("tools/security"), "init", sec.string()}, dir / "init.out", dir / "init.err",
+                        Seconds(120.0)),
+            0)
+      << read_file(dir / "init.err");
+  Lab lab;
+  std::string out;
+  ASSERT_TRUE(lab.up(&out, "", "mocap ground vehicle rogue")) << out;
+  const std::string domain = std::to_string(kSecureDomain);
+  // A program on the rogue host, a client of both discovery servers like any lab process.
+  const auto on_rogue = [&](std::vector<std::string> env, const std::vector<std::string>& program,
+                            const std::string& label, double timeout_s) {
+    std::vector<std::string> argv = {
+        source("tools/labnet"),
+        "exec",
+        "rogue",
+        "--name",
+        lab.name(),
+        "--",
+        "/usr/bin/env",
+        "PF_DDS_NETWORK=lab",
+        "PF_DDS_ADDRESS=" + lab.addr("rogue"),
+        "PF_DDS_DISCOVERY_SERVERS=" + lab.addr("ground") + ":11811," + lab.addr("mocap") + ":11811"};
+    argv.insert(argv.end(), env.begin(), env.end());
+    argv.insert(argv.end(), program.begin(), program.end());
+    return run_program(argv, dir / (label + ".out"), dir / (label + ".err"), Seconds(timeout_s));
+  };
+  int rogue_echo = 0, rogue_kill = 0, credentialed_echo = -1;
+  ASSERT_NO_FATAL_FAILURE(
+      fly(dir, kSecureDomain, &lab,
+          [&] {
+            const auto deadline = Clock::now() + Seconds(60.0);
+            while (read_file(dir / "ground" / "launch.log").find("arm: vehicle armed") == std::string::npos &&
+                   Clock::now() < deadline) {
+              std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            }
+            // Given 8 s to hear one sample: run_program kills it then (-1).
+            rogue_echo = on_rogue({}, {bin("pf-topic"), "echo", "pf/sim/truth", "--once", "--domain", domain},
+                                  "rogue-echo", 8.0);
+            rogue_kill = on_rogue({}, {bin("pf-vehicle-ctl"), "kill", "--timeout", "3", "--domain", domain},
+                                  "rogue-kill", 30.0);
+            credentialed_echo =
+                on_rogue({"PF_DDS_SECURITY=" + sec.string()},
+                         {bin("pf-topic"), "echo", "pf/sim/truth", "--count", "5", "--domain", domain},
+                         "credentialed-echo", 30.0);
+          },
+          "24", "hover", {"PF_DDS_SECURITY=" + sec.string()}));
+  lab.down();
+  EXPECT_EQ(rogue_echo, -1) << "the rogue's pf-topic ended: it heard the secure domain?\n"
+                            << read_file(dir / "rogue-echo.out") << read_file(dir / "rogue-echo.err");
+  EXPECT_EQ(read_file(dir / "rogue-echo.out").find("position"), std::string::npos)
+      << read_file(dir / "rogue-echo.out");
+  EXPECT_NE(rogue_kill, 0) << "a KILL without credentials was confirmed:\n"
+                           << read_file(dir / "rogue-kill.out");
+  EXPECT_EQ(credentialed_echo, 0) << "a credentialed pf-topic on the rogue host heard nothing:\n"
+                                  << read_file(dir / "credentialed-echo.out")
+                                  << read_file(dir / "credentialed-echo.err");
+
+  const auto log = dir / "ground" / "logger";
+  const auto status_csv = pf::report::CsvTable::load((log / "pf_vehicle_status.csv").string());
+  const auto arming = status_csv.column("arming");
+  ASSERT_GT(status_csv.rows(), 50u);
+  for (std::size_t i = 0; i < status_csv.rows(); ++i) {
+    ASSERT_NE(status_csv.integer(i, arming), pf::msg::ARMING_KILLED) << "row " << i;
+  }
+  const auto control_csv = pf::report::CsvTable::load((log / "pf_vehicle_control.csv").string());
+  EXPECT_EQ(control_csv.rows(), 1u) << "only the launcher's ARM was recorded";
+  const Hover h = analyse(log);
+  ASSERT_GT(h.samples, 1000u) << "the secure recorder on the ground station heard the vehicle's truth";
+  EXPECT_LT(h.settled_p95_m, kHoverLimitM);
+  EXPECT_NE(read_file(dir / "ground" / "controller.log").find("DDS-Security"), std::string::npos)
+      << read_file(dir / "ground" / "controller.log");
 }
 
 }  // namespace

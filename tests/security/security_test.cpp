@@ -3,10 +3,12 @@
 // service authenticated and encrypted; a participant without credentials on the same host (this
 // test process) hears nothing and its KILL reaches nobody; a valid identity without permission to
 // publish pf/vehicle/control cannot arm or kill; broken security files are refused at start with
-// one line naming the file and the reason.
+// one line naming the file and the reason; pf-topic and pf-bag play work on a secure domain when
+// given the PKI, and only within their identities' permissions.
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <fstream>
@@ -24,7 +26,7 @@ namespace {
 
 using namespace rt;
 constexpr int kDomain = 229;
-constexpr int kRefusalDomain = 230;
+constexpr int kRefusalDomain = 230;  // also the operator tools' test: no vehicle on it
 
 std::string sh(const std::string& script, const std::filesystem::path& dir, const std::string& label) {
   const int rc =
@@ -219,6 +221,64 @@ TEST(Security, BrokenFilesAreRefusedAtStartNamingTheFileAndTheReason) {
               std::string::npos)
         << read_file(dir / "missing.err");
   }
+}
+
+// A recording replayed onto a secure domain (pf-bag play --security, its own identity) reaches a
+// secure pf-topic and no participant without credentials; what pf-bag-play's permissions leave out
+// (commands) is refused naming the topic; an identity the PKI lacks is refused at start.
+TEST(Security, TopicAndBagPlayWorkOnASecureDomainWithinTheirPermissions) {
+  const auto dir = fresh_dir("security-tools");
+  const auto sec = dir / "sec", recording = dir / "synthetic.mcap";
+  sh(source("tools/security") + " init " + sec.string() + " --identities 'pf-topic pf-bag-play'", dir,
+     "init");
+  sh(bin("pf-bag-bench-synth") + " " + recording.string() + " --seconds 3", dir, "synth");
+  const std::string domain = std::to_string(kRefusalDomain);
+
+  Process secure_echo, plain_echo;
+  ASSERT_TRUE(secure_echo.spawn({bin("pf-topic"), "echo", "pf/sim/truth", "--count", "20", "--csv",
+                                 "--domain", domain, "--security", sec.string()},
+                                dir / "secure-echo.out"));
+  ASSERT_TRUE(plain_echo.spawn({bin("pf-topic"), "echo", "pf/sim/truth", "--count", "1", "--domain", domain},
+                               dir / "plain-echo.out"));
+  // Waits for one reader (the secure echo: the plain one cannot match), then plays the truth.
+  const int play = run_program(
+      {bin("pf-bag-play"), "play", recording.string(), "--topics", "pf/sim/truth", "--wait-readers", "1",
+       "--match-timeout", "30", "--quiet", "--domain", domain, "--security", sec.string()},
+      dir / "play.out", dir / "play.err", Seconds(90.0));
+  EXPECT_EQ(play, 0) << read_file(dir / "play.err");
+  const auto echoed = secure_echo.wait(Seconds(30.0));
+  EXPECT_TRUE(exited_zero(echoed)) << (echoed ? describe_status(*echoed) : "still waiting for samples")
+                                   << "\n"
+                                   << read_file(dir / "secure-echo.out");
+  const std::string rows = read_file(dir / "secure-echo.out");
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 21) << rows;  // the header and 20 samples
+  EXPECT_TRUE(plain_echo.running()) << "pf-topic without credentials heard the secure domain:\n"
+                                    << read_file(dir / "plain-echo.out");
+  plain_echo.signal(SIGTERM);
+  plain_echo.wait(Seconds(10.0));
+  EXPECT_EQ(read_file(dir / "plain-echo.out").find("position"), std::string::npos)
+      << read_file(dir / "plain-echo.out");
+
+  // Every topic of the recording: pf/vehicle/command is the controller's alone.
+  const int all = run_program({bin("pf-bag-play"), "play", recording.string(), "--quiet", "--domain", domain,
+                               "--security", sec.string()},
+                              dir / "play-all.out", dir / "play-all.err", Seconds(60.0));
+  EXPECT_NE(all, 0);
+  EXPECT_NE(
+      read_file(dir / "play-all.err")
+          .find(
+              "pf/vehicle/command: the DDS-Security permissions of 'pf-bag-play' do not allow publishing it"),
+      std::string::npos)
+      << read_file(dir / "play-all.err");
+
+  // --identity picks another one of the PKI, and one it lacks is refused naming the file.
+  const int missing = run_program({bin("pf-topic"), "list", "--wait", "0", "--domain", domain, "--security",
+                                   sec.string(), "--identity", "pf-nobody"},
+                                  dir / "missing.out", dir / "missing.err", Seconds(30.0));
+  EXPECT_EQ(missing, 1);
+  EXPECT_NE(one_line(read_file(dir / "missing.err")).find("identities/pf-nobody/cert.pem: no such file"),
+            std::string::npos)
+      << read_file(dir / "missing.err");
 }
 
 }  // namespace
