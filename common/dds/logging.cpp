@@ -5,6 +5,7 @@
 #include <fastdds/dds/log/Log.hpp>
 #include <memory>
 #include <stdexcept>
+#include <string_view>
 
 #include "dds/app.hpp"
 #include "dds/log_rate_limit.hpp"
@@ -36,6 +37,7 @@ class SpdlogConsumer final : public eprosima::fastdds::dds::LogConsumer {
     const char* category = entry.context.category ? entry.context.category : "";
     const bool benign =
         entry.kind == Log::Kind::Warning && is_expected_shm_startup_warning(category, message);
+    const bool handshake = entry.kind == Log::Kind::Warning && is_key_exchange_race(category, message);
     // Keyed by kind and category: one chatty category (RTPS_MSG_IN under a flood of bad
     // datagrams) cannot silence the others.
     const auto decision =
@@ -45,6 +47,11 @@ class SpdlogConsumer final : public eprosima::fastdds::dds::LogConsumer {
                                        ? std::string()
                                        : " (" + std::to_string(decision.suppressed_before) + " more of [" +
                                              category + "] not logged before it)";
+    if (handshake) {
+      logger_->debug("fastdds [{}] {} (encrypted data before the key exchange with its sender ended){}",
+                     category, message, suppressed);
+      return;
+    }
     logger_->log(
         benign ? spdlog::level::debug : to_spdlog(entry.kind), "fastdds [{}] {}{}{}", category, message,
         benign ? " (the segment's start-up buffer being reclaimed, expected once per participant)" : "",
@@ -52,6 +59,13 @@ class SpdlogConsumer final : public eprosima::fastdds::dds::LogConsumer {
   }
 
  private:
+  // With DDS-Security, a remote's first encrypted samples can arrive before its keys, which the
+  // same handshake sends; Fast DDS drops them (reliable ones are re-sent) and warns once per
+  // message. Every secure start-up does it, so it is not worth a warning.
+  static bool is_key_exchange_race(std::string_view category, std::string_view message) {
+    return category == "SECURITY_CRYPTO" && message.find("No key material yet") != std::string_view::npos;
+  }
+
   static spdlog::level::level_enum to_spdlog(Log::Kind kind) {
     switch (kind) {
       case Log::Kind::Error:

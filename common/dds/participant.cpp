@@ -233,6 +233,11 @@ std::string qos_profile_name(const std::string& topic, QosSet set) {
   return exists ? name : topic;
 }
 
+std::string Participant::refusal_reason(const char* action) const {
+  if (security_identity_.empty()) return " (inconsistent QoS in profile)";
+  return ": the DDS-Security permissions of '" + security_identity_ + "' do not allow " + action + " it";
+}
+
 fdds::DataWriter* Participant::create_writer(const std::string& name, const std::string& profile,
                                              fdds::TypeSupport type, fdds::DataWriterListener* listener) {
   fdds::DataWriterQos qos;
@@ -244,10 +249,7 @@ fdds::DataWriter* Participant::create_writer(const std::string& name, const std:
   fdds::DataWriter* writer =
       publisher_->create_datawriter(topic, qos, listener, fdds::StatusMask::publication_matched());
   if (writer == nullptr) {
-    throw DdsError("cannot create DDS writer for topic " + name +
-                   (security_identity_.empty() ? std::string(" (inconsistent QoS in profile)")
-                                               : ": the DDS-Security permissions of '" + security_identity_ +
-                                                     "' do not allow publishing it"));
+    throw DdsError("cannot create DDS writer for topic " + name + refusal_reason("publishing"));
   }
   return writer;
 }
@@ -263,10 +265,7 @@ void Participant::create_reader(const std::string& name, const std::string& prof
   const auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
                                                        << fdds::StatusMask::requested_deadline_missed();
   if (subscriber_->create_datareader(topic, qos, listener, mask) == nullptr) {
-    throw DdsError("cannot create DDS reader for topic " + name +
-                   (security_identity_.empty() ? std::string(" (inconsistent QoS in profile)")
-                                               : ": the DDS-Security permissions of '" + security_identity_ +
-                                                     "' do not allow reading it"));
+    throw DdsError("cannot create DDS reader for topic " + name + refusal_reason("reading"));
   }
 }
 

@@ -272,6 +272,9 @@ class Participant {
 
   std::uint32_t domain() const { return domain_; }
   const std::string& node_name() const { return node_name_; }
+  // Why Fast DDS refused a writer or reader (`action`: "publishing", "reading"): with DDS-Security
+  // on that is the identity's permissions, else the QoS profile.
+  std::string refusal_reason(const char* action) const;
   // Escape hatch for what this wrapper does not cover; do not delete what it returns.
   eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
 
