@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/config.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <cstdlib>
@@ -75,12 +76,18 @@ void lab_locators(const std::string& address, uint16_t metatraffic_port,
 
 }  // namespace
 
-NetworkSetup parse_network_setup(const char* network, const char* address, const char* servers) {
+bool secure_discovery_server_supported() {
+  return FASTRTPS_VERSION_MAJOR > 2 || (FASTRTPS_VERSION_MAJOR == 2 && FASTRTPS_VERSION_MINOR >= 10);
+}
+
+NetworkSetup parse_network_setup(const char* network, const char* address, const char* servers,
+                                 const char* peers, bool secure) {
   NetworkSetup s;
-  const std::string n = value(network), a = value(address), list = value(servers);
+  const std::string n = value(network), a = value(address), list = value(servers), peer_list = value(peers);
   if (n.empty() || n == "loopback") {
-    if (!a.empty() || !list.empty()) {
-      throw DdsError("PF_DDS_ADDRESS / PF_DDS_DISCOVERY_SERVERS are set but PF_DDS_NETWORK is not 'lab'");
+    if (!a.empty() || !list.empty() || !peer_list.empty()) {
+      throw DdsError(
+          "PF_DDS_ADDRESS / PF_DDS_DISCOVERY_SERVERS / PF_DDS_PEERS are set but PF_DDS_NETWORK is not 'lab'");
     }
     return s;
   }
@@ -90,16 +97,39 @@ NetworkSetup parse_network_setup(const char* network, const char* address, const
     throw DdsError("PF_DDS_NETWORK=lab needs PF_DDS_ADDRESS (this host's IPv4 address on the lab network)");
   if (!is_ipv4(a)) throw DdsError("PF_DDS_ADDRESS='" + a + "' is not an IPv4 address");
   s.address = a;
-  if (list.empty())
-    throw DdsError("PF_DDS_NETWORK=lab needs PF_DDS_DISCOVERY_SERVERS (ADDRESS:PORT[,ADDRESS:PORT])");
   std::stringstream items(list);
   for (std::string item; std::getline(items, item, ',');) s.servers.push_back(parse_endpoint(item));
+  std::stringstream peer_items(peer_list);
+  for (std::string item; std::getline(peer_items, item, ',');) {
+    if (!is_ipv4(item)) throw DdsError("PF_DDS_PEERS entry '" + item + "' is not an IPv4 address");
+    s.peers.push_back(item);
+  }
+  if (secure && !secure_discovery_server_supported()) {
+    if (s.peers.empty()) {
+      throw DdsError(
+          "DDS-Security on the lab network needs PF_DDS_PEERS (every lab host's address): this Fast DDS (" +
+          std::to_string(FASTRTPS_VERSION_MAJOR) + "." + std::to_string(FASTRTPS_VERSION_MINOR) +
+          ") has no secure discovery server; 2.10 brought it");
+    }
+    s.discovery = NetworkSetup::Discovery::Peers;
+    if (!s.servers.empty()) s.why_peers = "DDS-Security: this Fast DDS has no secure discovery server";
+    return s;
+  }
+  if (!s.servers.empty()) return s;
+  if (s.peers.empty()) {
+    throw DdsError(
+        "PF_DDS_NETWORK=lab needs PF_DDS_DISCOVERY_SERVERS (ADDRESS:PORT[,ADDRESS:PORT]) or PF_DDS_PEERS "
+        "(ADDRESS[,ADDRESS...])");
+  }
+  s.discovery = NetworkSetup::Discovery::Peers;
   return s;
 }
 
 NetworkSetup network_setup_from_env() {
+  const char* security = std::getenv("PF_DDS_SECURITY");
   return parse_network_setup(std::getenv("PF_DDS_NETWORK"), std::getenv("PF_DDS_ADDRESS"),
-                             std::getenv("PF_DDS_DISCOVERY_SERVERS"));
+                             std::getenv("PF_DDS_DISCOVERY_SERVERS"), std::getenv("PF_DDS_PEERS"),
+                             security != nullptr && *security != '\0');
 }
 
 void apply_network_setup(const NetworkSetup& setup, eprosima::fastdds::dds::DomainParticipantQos& qos) {
@@ -107,6 +137,16 @@ void apply_network_setup(const NetworkSetup& setup, eprosima::fastdds::dds::Doma
   narrow_transports(setup.address, qos);
   lab_locators(setup.address, 0, qos);
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  if (setup.discovery == NetworkSetup::Discovery::Peers) {
+    // SIMPLE discovery announced by unicast to every participant port (maxInitialPeersRange) of
+    // each host; with the unicast locators set, Fast DDS adds no multicast one.
+    discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
+    discovery.m_DiscoveryServers.clear();
+    for (const auto& peer : setup.peers) {
+      qos.wire_protocol().builtin.initialPeersList.push_back(udp_locator(peer, 0));
+    }
+    return;
+  }
   discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
   discovery.m_DiscoveryServers.clear();
   for (std::size_t id = 0; id < setup.servers.size(); ++id) {
@@ -121,6 +161,10 @@ void apply_network_setup(const NetworkSetup& setup, eprosima::fastdds::dds::Doma
 void apply_discovery_server_role(const NetworkSetup& setup, std::size_t id,
                                  eprosima::fastdds::dds::DomainParticipantQos& qos) {
   if (setup.kind != NetworkSetup::Kind::Lab) throw DdsError("a discovery server needs PF_DDS_NETWORK=lab");
+  if (setup.discovery != NetworkSetup::Discovery::Servers) {
+    throw DdsError("a discovery server on a lab network that discovers through its peers (" +
+                   describe(setup) + ")");
+  }
   if (id >= setup.servers.size()) {
     throw DdsError("discovery server id " + std::to_string(id) +
                    " has no entry in PF_DDS_DISCOVERY_SERVERS (" + std::to_string(setup.servers.size()) +
@@ -146,7 +190,14 @@ void apply_discovery_server_role(const NetworkSetup& setup, std::size_t id,
 
 std::string describe(const NetworkSetup& setup) {
   if (setup.kind == NetworkSetup::Kind::Loopback) return "loopback";
-  std::string out = "lab " + setup.address + ", discovery servers";
+  std::string out = "lab " + setup.address;
+  if (setup.discovery == NetworkSetup::Discovery::Peers) {
+    out += ", discovery through the peers";
+    for (const auto& p : setup.peers) out += " " + p;
+    if (!setup.why_peers.empty()) out += " (" + setup.why_peers + ")";
+    return out;
+  }
+  out += ", discovery servers";
   for (const auto& s : setup.servers) out += " " + s.address + ":" + std::to_string(s.port);
   return out;
 }

@@ -395,9 +395,10 @@ TEST(LabNetwork, DiscoveryServersLostMidFlightChangeNothingAndNewcomersJoinThrou
 }
 
 // DDS-Security across the lab: the three hosts fly the hover with every participant authenticated
-// and encrypted (discovery servers included), while a fourth host on the same bridge, a rogue
-// without credentials, listens and tries a KILL through the discovery server. A credentialed
-// pf-topic on that rogue host hears the vehicle, so the rogue was on a working network.
+// and encrypted, discovering through their peers (Fast DDS 2.9 has no secure discovery server:
+// lab_hover.yaml's servers idle and say why), while a fourth host on the same bridge, a rogue
+// without credentials, listens and tries a KILL. A credentialed pf-topic on that rogue host hears
+// the vehicle, so the rogue was on a working network.
 TEST(LabNetwork, SecureAcrossHostsARogueHostHearsNothingAndKillsNothing) {
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
   const auto dir = fresh_dir("lab-secure");
@@ -410,20 +411,25 @@ TEST(LabNetwork, SecureAcrossHostsARogueHostHearsNothingAndKillsNothing) {
   std::string out;
   ASSERT_TRUE(lab.up(&out, "", "mocap ground vehicle rogue")) << out;
   const std::string domain = std::to_string(kSecureDomain);
-  // A program on the rogue host, a client of both discovery servers like any lab process.
+  // A program on the rogue host. It announces itself by unicast to every participant port of every
+  // host, as the secure stack's participants do (Fast DDS 2.9 has no secure discovery server), so
+  // each of them hears it and must refuse it.
+  std::string peers;
+  for (const std::string h : {"mocap", "ground", "vehicle", "rogue"}) {
+    peers += (peers.empty() ? "" : ",") + lab.addr(h);
+  }
   const auto on_rogue = [&](std::vector<std::string> env, const std::vector<std::string>& program,
                             const std::string& label, double timeout_s) {
-    std::vector<std::string> argv = {
-        source("tools/labnet"),
-        "exec",
-        "rogue",
-        "--name",
-        lab.name(),
-        "--",
-        "/usr/bin/env",
-        "PF_DDS_NETWORK=lab",
-        "PF_DDS_ADDRESS=" + lab.addr("rogue"),
-        "PF_DDS_DISCOVERY_SERVERS=" + lab.addr("ground") + ":11811," + lab.addr("mocap") + ":11811"};
+    std::vector<std::string> argv = {source("tools/labnet"),
+                                     "exec",
+                                     "rogue",
+                                     "--name",
+                                     lab.name(),
+                                     "--",
+                                     "/usr/bin/env",
+                                     "PF_DDS_NETWORK=lab",
+                                     "PF_DDS_ADDRESS=" + lab.addr("rogue"),
+                                     "PF_DDS_PEERS=" + peers};
     argv.insert(argv.end(), env.begin(), env.end());
     argv.insert(argv.end(), program.begin(), program.end());
     return run_program(argv, dir / (label + ".out"), dir / (label + ".err"), Seconds(timeout_s));
@@ -471,8 +477,12 @@ TEST(LabNetwork, SecureAcrossHostsARogueHostHearsNothingAndKillsNothing) {
   const Hover h = analyse(log);
   ASSERT_GT(h.samples, 1000u) << "the secure recorder on the ground station heard the vehicle's truth";
   EXPECT_LT(h.settled_p95_m, kHoverLimitM);
-  EXPECT_NE(read_file(dir / "ground" / "controller.log").find("DDS-Security"), std::string::npos)
-      << read_file(dir / "ground" / "controller.log");
+  const std::string controller_log = read_file(dir / "ground" / "controller.log");
+  EXPECT_NE(controller_log.find("DDS-Security: identity 'pf-controller'"), std::string::npos)
+      << controller_log;
+  EXPECT_NE(controller_log.find("discovery through the peers"), std::string::npos) << controller_log;
+  EXPECT_NE(read_file(dir / "ground" / "discovery.log").find("no server is needed"), std::string::npos)
+      << read_file(dir / "ground" / "discovery.log");
 }
 
 }  // namespace

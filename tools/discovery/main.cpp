@@ -48,6 +48,14 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (network.discovery == pf::dds::NetworkSetup::Discovery::Peers) {
+      // The same launch file with DDS-Security on (Fast DDS 2.9): the participants find each other
+      // through PF_DDS_PEERS, and a server would be one nobody talks to.
+      spdlog::warn("{}: no server is needed; idle until stopped", pf::dds::describe(network));
+      while (!pf::dds::StopSignal::wait_for(std::chrono::milliseconds(200))) {
+      }
+      return 0;
+    }
     pf::dds::Participant participant(common.domain, "pf-discovery",
                                      pf::dds::participant_profile_for(pf::dds::QosSet::Realtime), id);
     spdlog::info("discovery server {} on {}:{} (domain {})", id, network.servers.at(id).address,

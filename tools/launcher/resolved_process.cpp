@@ -161,9 +161,16 @@ std::vector<std::pair<std::string, std::string>> network_environment(
   std::string servers;
   for (const auto& d : network.discovery)
     servers += (servers.empty() ? "" : ",") + expand_vars(d, vars, spec.file);
+  // Every host, for discovery without a server (DDS-Security on Fast DDS 2.9: network_setup.hpp).
+  std::string peers;
+  for (const auto& [name, host_address] : network.hosts) {
+    const std::string a = expand_vars(host_address, vars, spec.file);
+    if (("," + peers + ",").find("," + a + ",") == std::string::npos) peers += (peers.empty() ? "" : ",") + a;
+  }
   return {{"PF_DDS_NETWORK", "lab"},
           {"PF_DDS_ADDRESS", expand_vars(*address, vars, spec.file)},
-          {"PF_DDS_DISCOVERY_SERVERS", servers}};
+          {"PF_DDS_DISCOVERY_SERVERS", servers},
+          {"PF_DDS_PEERS", peers}};
 }
 
 }  // namespace
