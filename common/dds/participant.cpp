@@ -157,7 +157,6 @@ void Participant::close() {
   }
   // After the handles went inert, so no write can land after the counts were taken.
   write_published_counts();
-  log_screen_summary();
   // A service that ends with the run (lockstep END) would otherwise take its last samples with
   // it: a reliable reader that is behind (a busy recorder) can only be repaired from the
   // writer's history, which deleting the writer destroys. Bounded, so a hung peer cannot keep

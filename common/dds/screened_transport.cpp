@@ -10,6 +10,7 @@
 #include <chrono>
 #include <mutex>
 
+#include "dds/log_rate_limit.hpp"
 #include "dds/rtps_screen.hpp"
 
 namespace pf::dds {
@@ -28,22 +29,20 @@ std::atomic<uint64_t> g_statistics_cut{0};
 class DropReporter {
  public:
   void dropped(const char* reason, const Locator_t& from) {
-    using Clock = std::chrono::steady_clock;
     std::lock_guard<std::mutex> lock(mutex_);
-    ++in_window_;
-    const auto now = Clock::now();
-    if (now < next_report_) return;
-    spdlog::warn("dropped {} malformed RTPS datagram(s) in the last {} s (latest from {}:{}: {})", in_window_,
-                 kWindow.count(), IPLocator::ip_to_string(from), from.port, reason);
-    in_window_ = 0;
-    next_report_ = now + kWindow;
+    const auto d = limiter_.admit("dropped", LogRateLimiter::Clock::now());
+    if (!d.log) return;
+    spdlog::warn(
+        "dropped {} malformed RTPS datagram(s) since the last such line (latest from {}:{}: {}); one line "
+        "per "
+        "{} s at most",
+        d.suppressed_before + 1, IPLocator::ip_to_string(from), from.port, reason, kWindow.count());
   }
 
  private:
   static constexpr std::chrono::seconds kWindow{10};
   std::mutex mutex_;
-  uint64_t in_window_ = 0;
-  std::chrono::steady_clock::time_point next_report_{};
+  LogRateLimiter limiter_{1, kWindow};
 };
 
 DropReporter& reporter() {

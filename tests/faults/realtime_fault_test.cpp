@@ -348,12 +348,9 @@ class FaultRun {
     // The 95th percentile: a vehicle that cuts for a scheduling hiccup longer than its command
     // timeout sags a few centimetres for a moment without having been affected by the fault.
     if (!w.distances_m.empty()) {
-      std::vector<double> d = w.distances_m;
-      const auto at = d.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(d.size() - 1));
-      std::nth_element(d.begin(), at, d.end());
-      EXPECT_LT(*at, kTrackingLimitM)
+      EXPECT_LT(percentile95(w.distances_m), kTrackingLimitM)
           << "95th percentile of the distance from the set-point " << when << " [m] (largest "
-          << w.max_distance_m << " m, " << d.size() << " samples)";
+          << w.max_distance_m << " m, " << w.distances_m.size() << " samples)";
     }
   }
 

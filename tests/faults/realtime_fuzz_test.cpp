@@ -38,13 +38,6 @@ std::size_t lines_of(const std::filesystem::path& file) {
       std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n'));
 }
 
-double percentile95(std::vector<double> d) {
-  if (d.empty()) return 0.0;
-  const auto at = d.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(d.size() - 1));
-  std::nth_element(d.begin(), at, d.end());
-  return *at;
-}
-
 // Sets a variable of this process for the lifetime of the guard (children spawned meanwhile inherit it).
 class ScopedEnv {
  public:

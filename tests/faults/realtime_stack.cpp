@@ -56,6 +56,13 @@ pid_t spawn_with_files(const std::vector<std::string>& args, const std::filesyst
 
 }  // namespace
 
+double percentile95(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto at = values.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(values.size() - 1));
+  std::nth_element(values.begin(), at, values.end());
+  return *at;
+}
+
 uint64_t wall_ns() {
   timespec now{};
   ::clock_gettime(CLOCK_REALTIME, &now);

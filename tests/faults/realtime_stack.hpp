@@ -28,6 +28,10 @@ using Seconds = std::chrono::duration<double>;
 // CLOCK_REALTIME now [ns]: the clock of MCAP log times and of health stamps.
 uint64_t wall_ns();
 
+// The 95th percentile (nearest rank below) of `values`, 0 for none: the tests' tracking measure,
+// which lets a moment's sag from a loaded host's scheduling pass while a real fault does not.
+double percentile95(std::vector<double> values);
+
 // One child process. Only ever signalled through its own PID, never a group or a name.
 class Process {
  public:

@@ -128,12 +128,7 @@ Hover analyse(const std::filesystem::path& logger_dir) {
     ++h.samples;
     if (s - *lift >= kSettledFromS) settled.push_back(std::sqrt(dx * dx + dy * dy + dz * dz));
   }
-  if (!settled.empty()) {
-    const auto at =
-        settled.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(settled.size() - 1));
-    std::nth_element(settled.begin(), at, settled.end());
-    h.settled_p95_m = *at;
-  }
+  h.settled_p95_m = percentile95(std::move(settled));
   return h;
 }
 

@@ -265,12 +265,6 @@ bool has_host(const NetworkSpec& network, const std::string& host) {
   return false;
 }
 
-std::string host_names(const NetworkSpec& network) {
-  std::string out;
-  for (const auto& [name, address] : network.hosts) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
-
 // With hosts declared, every process and the ARM say where they run, and only there.
 void check_hosts(const Reader& reader, const YAML::Node& root, const LaunchSpec& spec) {
   const bool placed = spec.network && !spec.network->hosts.empty();
@@ -280,25 +274,25 @@ void check_hosts(const Reader& reader, const YAML::Node& root, const LaunchSpec&
     if (placed && !p.host)
       reader.fail(
           root["processes"][i], path + ".host",
-          "missing: network.hosts places every process on a host (" + host_names(*spec.network) + ")");
+          "missing: network.hosts places every process on a host (" + spec.network->host_names() + ")");
     if (!placed && p.host)
       reader.fail(root["processes"][i]["host"], path + ".host",
                   "names a host, but there is no network.hosts");
     if (placed && !has_host(*spec.network, p.host->text))
       reader.fail(root["processes"][i]["host"], path + ".host",
-                  "unknown host '" + p.host->text + "' (network.hosts: " + host_names(*spec.network) + ")");
+                  "unknown host '" + p.host->text + "' (network.hosts: " + spec.network->host_names() + ")");
   }
   if (spec.arm) {
     if (placed && !spec.arm->host)
       reader.fail(
           root["arm"], "arm.host",
-          "missing: network.hosts places every process on a host (" + host_names(*spec.network) + ")");
+          "missing: network.hosts places every process on a host (" + spec.network->host_names() + ")");
     if (!placed && spec.arm->host)
       reader.fail(root["arm"]["host"], "arm.host", "names a host, but there is no network.hosts");
     if (placed && !has_host(*spec.network, spec.arm->host->text))
       reader.fail(
           root["arm"]["host"], "arm.host",
-          "unknown host '" + spec.arm->host->text + "' (network.hosts: " + host_names(*spec.network) + ")");
+          "unknown host '" + spec.arm->host->text + "' (network.hosts: " + spec.network->host_names() + ")");
   }
 }
 

@@ -44,14 +44,21 @@ struct ArmSpec {
 
 // `network:` — where the processes run and how their participants find each other. With hosts,
 // every process names one, and pf-launch --host NAME starts that host's share only. On the lab
-// network each started process gets PF_DDS_NETWORK=lab, PF_DDS_ADDRESS (its host's address) and
-// PF_DDS_DISCOVERY_SERVERS (dds/network_setup.hpp).
+// network each started process gets PF_DDS_NETWORK=lab, PF_DDS_ADDRESS (its host's address),
+// PF_DDS_DISCOVERY_SERVERS and PF_DDS_PEERS (every host's address) (dds/network_setup.hpp).
 struct NetworkSpec {
   std::string kind = "loopback";  // or "lab"; may come from a ${var}
   SourcedString kind_source;
   std::vector<SourcedString> discovery;                      // ADDRESS:PORT, server id = index
   std::vector<std::pair<std::string, SourcedString>> hosts;  // name -> address, declared order
   int line = 0;
+
+  // "mocap, ground, vehicle": for the messages that name the hosts.
+  std::string host_names() const {
+    std::string out;
+    for (const auto& [name, address] : hosts) out += (out.empty() ? "" : ", ") + name;
+    return out;
+  }
 };
 
 struct LaunchSpec {

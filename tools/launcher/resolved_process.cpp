@@ -111,12 +111,6 @@ ResolvedProcess arm_process(const ArmSpec& arm, const LaunchSpec& spec, const Re
   return out;
 }
 
-std::string host_list(const NetworkSpec& network) {
-  std::string out;
-  for (const auto& [name, address] : network.hosts) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
-
 // What `network:` and --host give every process started here.
 std::vector<std::pair<std::string, std::string>> network_environment(
     const LaunchSpec& spec, const ResolveOptions& options, const std::map<std::string, std::string>& vars) {
@@ -131,14 +125,14 @@ std::vector<std::pair<std::string, std::string>> network_environment(
     if (!options.host) {
       throw LaunchFileError(
           spec.file, network.line, "network.hosts",
-          "places processes on hosts " + host_list(network) + ": start each with --host NAME");
+          "places processes on hosts " + network.host_names() + ": start each with --host NAME");
     }
     for (const auto& [name, a] : network.hosts) {
       if (name == *options.host) address = &a;
     }
     if (address == nullptr) {
       throw LaunchFileError(spec.file, network.line, "network.hosts",
-                            "--host " + *options.host + " is not one of " + host_list(network));
+                            "--host " + *options.host + " is not one of " + network.host_names());
     }
   } else if (options.host) {
     throw LaunchFileError(spec.file, network.line, "network",
