@@ -211,7 +211,10 @@ void ControllerNode::handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns) {
   if (lockstep_) {
     status_due_stamp_ = p.stamp_ns();
   } else {
-    publish_status(p.stamp_ns(), now_ns);
+    // The vehicle's clock, like every other realtime status: a NatNet or VRPN pose carries the
+    // mocap host's time, and statuses on two clocks cannot be ordered (an IAE over the recording
+    // jumped by 10^9 s where a pose-late status came between two pose-driven ones).
+    publish_status(last_imu_stamp_ns_, now_ns);
   }
 }
 
