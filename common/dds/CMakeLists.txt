@@ -8,6 +8,7 @@ add_library(pf_dds STATIC
   opaque_type.cpp
   spdp_capture.cpp
   network_setup.cpp
+  discovery_restart.cpp
   participant.cpp
   security_check.cpp
   security_setup.cpp

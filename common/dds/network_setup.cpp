@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "dds/discovery_restart.hpp"
 #include "dds/error.hpp"
 
 namespace pf::dds {
@@ -179,10 +180,17 @@ void apply_discovery_server_role(const NetworkSetup& setup, std::size_t id,
   lab_locators(setup.address, self.port, qos);
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   // BACKUP: a server that keeps its discovery state in a file (server-<prefix>.db in its working
-  // directory) and takes it up again after a restart, so clients that still hold its old sequence
-  // numbers keep listening to it.
+  // directory) and takes it up again after a restart. That alone does not make its clients listen
+  // to a restarted server (discovery_restart.hpp); the lease below and pf-discovery's wait do.
   discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::BACKUP;
   discovery.m_DiscoveryServers.clear();
+  // Clients time a server out by the lease it announces: a short one lets a restarted server be
+  // greeted as new soon (discovery_restart.hpp).
+  const auto seconds = [](std::chrono::milliseconds ms) {
+    return eprosima::fastrtps::Duration_t(static_cast<double>(ms.count()) / 1000.0);
+  };
+  discovery.leaseDuration = seconds(kDiscoveryServerLease);
+  discovery.leaseDuration_announcementperiod = seconds(kDiscoveryServerAnnouncement);
   rtps::GuidPrefix_t prefix;
   rtps::get_server_client_default_guidPrefix(static_cast<int>(id), prefix);
   qos.wire_protocol().prefix = prefix;

@@ -13,7 +13,8 @@ add_executable(pf_dds_tests
   stop_signal_test.cpp
   shm_startup_warning_test.cpp
   thread_id_cache_test.cpp
-  network_setup_test.cpp)
+  network_setup_test.cpp
+  discovery_restart_test.cpp)
 target_link_libraries(pf_dds_tests PRIVATE pf_app pf_dds pf_fuzz_rtps GTest::gtest pf_warnings)
 # Each test picks its own DDS domain (100..119, and 129), so ctest may run them in parallel.
 gtest_discover_tests(pf_dds_tests

@@ -294,6 +294,12 @@ TEST(LabNetwork, ThreeHostsFlyTheHoverAndTheSquareLikeOneAndNothingLeavesTheName
       << "the three-host square tracks unlike the loopback one";
 }
 
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
 // The pid pf-launch logged for one of its processes ("started 'NAME' pid N"), newest first.
 std::optional<pid_t> launched_pid(const std::filesystem::path& launch_log, const std::string& name) {
   const std::string text = read_file(launch_log), key = "started '" + name + "' pid ";
@@ -304,8 +310,8 @@ std::optional<pid_t> launched_pid(const std::filesystem::path& launch_log, const
 
 // The two discovery servers of lab_hover.yaml (ground station, mocap PC), lost mid-hover: the matches
 // already made stay, so the flight goes on; with one server stopped (SIGSTOP) a newcomer joins
-// through the other; with the other stopped too and the first SIGKILLed, pf-launch respawns it
-// from its BACKUP state (how long a newcomer then takes is printed).
+// through the other; with the other stopped too and the first SIGKILLed, pf-launch respawns it, it
+// waits out its predecessor's lease and serves, and a newcomer joins through it (times printed).
 TEST(LabNetwork, DiscoveryServersLostMidFlightChangeNothingAndNewcomersJoinThroughTheOther) {
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
   const auto dir = fresh_dir("lab-restart");
@@ -324,7 +330,7 @@ TEST(LabNetwork, DiscoveryServersLostMidFlightChangeNothingAndNewcomersJoinThrou
     *seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return rc;
   };
-  double both_s = -1.0, second_stopped_s = -1.0, restarted_s = -1.0;
+  double both_s = -1.0, second_stopped_s = -1.0, restarted_s = -1.0, serving_after_s = -1.0;
   int both_rc = -1, second_stopped_rc = -1, restarted_rc = -1;
   ASSERT_NO_FATAL_FAILURE(fly(
       dir, kRestartDomain, &lab,
@@ -345,14 +351,21 @@ TEST(LabNetwork, DiscoveryServersLostMidFlightChangeNothingAndNewcomersJoinThrou
         const auto first = launched_pid(ground_log, "discovery");
         ASSERT_TRUE(first) << read_file(ground_log);
         ASSERT_EQ(::kill(*first, SIGKILL), 0) << "pf-discovery --id 0, pid " << *first;
-        // pf-launch respawns it 0.5 s later.
-        while (launched_pid(ground_log, "discovery") == first && Clock::now() < deadline) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        const auto killed_at = Clock::now();
+        // pf-launch respawns it 0.5 s later; it serves once its predecessor's lease is over.
+        const auto server_log = dir / "ground" / "discovery.log";
+        const auto serving = [&] {
+          return occurrences(read_file(server_log), "discovery server 0 on ") >= 2;
+        };
+        while (!serving() && Clock::now() < deadline) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
-        const bool respawned = launched_pid(ground_log, "discovery") != first;
+        const bool respawned = launched_pid(ground_log, "discovery") != first && serving();
+        serving_after_s = std::chrono::duration<double>(Clock::now() - killed_at).count();
         if (respawned) restarted_rc = late_joiner("late-restarted", &restarted_s);
         ::kill(*second, SIGCONT);
-        ASSERT_TRUE(respawned) << "pf-discovery was not respawned:\n" << read_file(ground_log);
+        ASSERT_TRUE(respawned) << "pf-discovery was not respawned, or does not serve:\n"
+                               << read_file(ground_log) << read_file(server_log);
       },
       "32"));
   lab.down();
@@ -361,17 +374,23 @@ TEST(LabNetwork, DiscoveryServersLostMidFlightChangeNothingAndNewcomersJoinThrou
     EXPECT_EQ(rc, 0) << label << ": the newcomer never heard the vehicle:\n"
                      << read_file(dir / (label + ".out")) << read_file(dir / (label + ".err"));
   }
-  // Through the restarted server alone a newcomer joined after 6.8 to 10.4 s here, and not within
-  // 20 s on a loaded machine (issue 12's target is 2 s): an open defect, measured, not asserted.
-  const std::string restarted = restarted_rc == 0 ? std::to_string(restarted_s) + " s" : "not within 20 s";
+  EXPECT_EQ(restarted_rc, 0) << "the newcomer never heard the vehicle through the restarted server:\n"
+                             << read_file(dir / "late-restarted.out")
+                             << read_file(dir / "late-restarted.err");
   std::cout << "late joiner's first vehicle status: " << both_s << " s with both servers, "
-            << second_stopped_s << " s with the second stopped, " << restarted
-            << " through the first alone after its SIGKILL and respawn\n";
+            << second_stopped_s << " s with the second stopped, " << restarted_s
+            << " s through the first alone after its SIGKILL and respawn (serving again " << serving_after_s
+            << " s after the SIGKILL)\n";
   RecordProperty("late_join_both_s", std::to_string(both_s));
   RecordProperty("late_join_second_stopped_s", std::to_string(second_stopped_s));
-  RecordProperty("late_join_restarted", restarted);
+  RecordProperty("late_join_restarted_s", std::to_string(restarted_s));
+  RecordProperty("restarted_serving_after_s", std::to_string(serving_after_s));
+  // The respawned server waited out its predecessor's lease (it logs why).
+  EXPECT_NE(read_file(dir / "ground" / "discovery.log").find("so that they take this one as new"),
+            std::string::npos);
   // A bound a loaded machine holds; the times themselves are printed.
   EXPECT_LT(second_stopped_s, 15.0);
+  EXPECT_LT(restarted_s, 15.0);
 
   // No FAILSAFE while the plant ran: the last IMU sample of the run ends every flight in one.
   const auto truth = pf::report::CsvTable::load((dir / "ground" / "logger" / "pf_sim_truth.csv").string());

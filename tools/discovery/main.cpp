@@ -1,9 +1,9 @@
 // pf-discovery: a Fast DDS discovery server for the lab network (network_setup.hpp). Created
 // through pf::dds::Participant like every passiflight participant, so it listens on the lab
 // address alone, behind the RTPS screen. Clients list it in PF_DDS_DISCOVERY_SERVERS; a second
-// one (--id 1) makes discovery survive the loss of the first. It is a BACKUP server: its state is
-// kept in a file, so a restarted server takes up where the old one stopped (clients still hold its
-// sequence numbers and would ignore a server that started from scratch under the same identity).
+// one (--id 1) makes discovery survive the loss of the first. It is a BACKUP server (its state is
+// kept in a file), and a server restarted soon after the last one waits out that one's lease
+// first, so its clients greet it as new (discovery_restart.hpp).
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -11,9 +11,11 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "dds/app.hpp"
+#include "dds/discovery_restart.hpp"
 #include "dds/network_setup.hpp"
 
 int main(int argc, char** argv) {
@@ -30,6 +32,10 @@ int main(int argc, char** argv) {
   app.add_option("--state-dir", state_dir,
                  "Where the server keeps its discovery state across restarts (server-<prefix>.db; default: "
                  "$PF_RUN_DIR, else the current directory)");
+  bool no_lease_wait = false;
+  app.add_flag("--no-lease-wait", no_lease_wait,
+               "Serve at once even when a predecessor was alive moments ago (for tools/bench-discovery: its "
+               "clients then ignore this server until they time the old one out)");
   CLI11_PARSE(app, argc, argv);
   return pf::dds::guarded_main("pf-discovery", [&] {
     pf::dds::setup_logging("pf-discovery", common.log_level);
@@ -56,11 +62,29 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (id >= network.servers.size()) {
+      throw std::runtime_error("--id " + std::to_string(id) + ": PF_DDS_DISCOVERY_SERVERS lists " +
+                               std::to_string(network.servers.size()) + " server(s)");
+    }
+    const pf::dds::DiscoveryAliveMarker marker(std::filesystem::current_path(), id);
+    const auto previous_age = marker.age();
+    const auto wait =
+        no_lease_wait ? std::chrono::milliseconds{0} : pf::dds::discovery_restart_wait(previous_age);
+    if (wait.count() > 0) {
+      spdlog::info(
+          "server {} was last alive {:.1f} s ago ({}): waiting {:.1f} s until its clients have let it go "
+          "(lease {:.1f} s), so that they take this one as new",
+          id, previous_age->count() / 1000.0, marker.path().string(), wait.count() / 1000.0,
+          pf::dds::kDiscoveryServerLease.count() / 1000.0);
+      if (pf::dds::StopSignal::wait_for(wait)) return 0;
+    }
     pf::dds::Participant participant(common.domain, "pf-discovery",
                                      pf::dds::participant_profile_for(pf::dds::QosSet::Realtime), id);
+    marker.touch();
     spdlog::info("discovery server {} on {}:{} (domain {})", id, network.servers.at(id).address,
                  network.servers.at(id).port, common.domain);
-    while (!pf::dds::StopSignal::wait_for(std::chrono::milliseconds(200))) {
+    while (!pf::dds::StopSignal::wait_for(pf::dds::kDiscoveryAlivePeriod)) {
+      marker.touch();
     }
     spdlog::info("stopping");
     return 0;
