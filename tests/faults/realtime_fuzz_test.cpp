@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "realtime_stack.hpp"
+#include "scoped_env.hpp"
 #include "test_files.hpp"
 
 namespace pf::test {
@@ -37,27 +38,6 @@ std::size_t lines_of(const std::filesystem::path& file) {
   return static_cast<std::size_t>(
       std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n'));
 }
-
-// Sets a variable of this process for the lifetime of the guard (children spawned meanwhile inherit it).
-class ScopedEnv {
- public:
-  ScopedEnv(const char* name, const std::string& value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    ::setenv(name, value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (old_)
-      ::setenv(name_, old_->c_str(), 1);
-    else
-      ::unsetenv(name_);
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-
- private:
-  const char* name_;
-  std::optional<std::string> old_;
-};
 
 // `secure`: a fresh tools/security PKI for the run; every service authenticates and encrypts, and
 // this test's observer reads as pf-topic.

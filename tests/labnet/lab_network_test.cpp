@@ -106,6 +106,7 @@ std::vector<std::string> real_interfaces() {
 struct Hover {
   double iae = 0.0;          // integral of |p - p_ref| over kWindowS from lift-off [m s]
   double settled_p95_m = 0;  // 95th percentile distance from the set-point once settled
+  double lift_off_s = -1.0;  // vehicle time of lift-off (-1: none)
   std::size_t samples = 0;
 };
 
@@ -129,6 +130,7 @@ Hover analyse(const std::filesystem::path& logger_dir) {
     if (s - *lift >= kSettledFromS) settled.push_back(std::sqrt(dx * dx + dy * dy + dz * dz));
   }
   h.settled_p95_m = percentile95(std::move(settled));
+  h.lift_off_s = lift.value_or(-1.0);
   return h;
 }
 
@@ -172,16 +174,6 @@ Square analyse_square(const std::filesystem::path& logger_dir) {
   }
   q.start_s = start.value_or(0.0);
   return q;
-}
-
-// Vehicle time of lift-off, from the truth.
-double lift_off_s(const std::filesystem::path& logger_dir) {
-  const auto t = pf::report::CsvTable::load((logger_dir / "pf_sim_truth.csv").string());
-  const auto stamp = t.column("stamp_ns"), z = t.column("position_z");
-  for (std::size_t i = 0; i < t.rows(); ++i) {
-    if (t.number(i, z) > 0.0) return static_cast<double>(t.integer(i, stamp)) * 1e-9;
-  }
-  return -1.0;
 }
 
 // Starts the three hosts' shares of services/launch/lab_hover.yaml (each inside its namespace
@@ -277,7 +269,7 @@ TEST(LabNetwork, ThreeHostsFlyTheHoverAndTheSquareLikeOneAndNothingLeavesTheName
 
   for (const auto& run : {"loopback", "lab"}) {
     const auto logger = dir / run / "ground" / "logger";
-    const double lift = lift_off_s(logger), corner = analyse_square(logger).start_s;
+    const double lift = analyse(logger).lift_off_s, corner = analyse_square(logger).start_s;
     ASSERT_GT(lift, 0.0) << run;
     ASSERT_GT(corner, 0.0) << run << ": no corner of the square in the controller's statuses";
     ASSERT_GE(corner, lift + kWindowS) << run << ": the first corner came before the hover's window was over";

@@ -5,5 +5,5 @@ add_executable(pf_plot_tests
   test_gnuplot_errors.cpp
   test_rotation_vector.cpp
 )
-target_link_libraries(pf_plot_tests PRIVATE pf_plot GTest::gtest_main pf_warnings)
+target_link_libraries(pf_plot_tests PRIVATE pf_plot pf_test_files GTest::gtest_main pf_warnings)
 gtest_discover_tests(pf_plot_tests PROPERTIES LABELS plot)

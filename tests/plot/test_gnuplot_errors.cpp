@@ -6,37 +6,13 @@
 #include <stdexcept>
 
 #include "plot/flight_plots.hpp"
+#include "scoped_env.hpp"
 #include "synthetic_flight.hpp"
 
 namespace pf::plot {
 namespace {
 
 using test::ScratchDir;
-
-// Points PATH somewhere else for one test and restores it, so a fake or absent gnuplot can be
-// simulated without touching the machine.
-class PathOverride {
- public:
-  explicit PathOverride(const std::filesystem::path& dir) {
-    const char* old = std::getenv("PATH");
-    had_path_ = old != nullptr;
-    if (had_path_) old_path_ = old;
-    ::setenv("PATH", dir.c_str(), 1);
-  }
-  ~PathOverride() {
-    if (had_path_) {
-      ::setenv("PATH", old_path_.c_str(), 1);
-    } else {
-      ::unsetenv("PATH");
-    }
-  }
-  PathOverride(const PathOverride&) = delete;
-  PathOverride& operator=(const PathOverride&) = delete;
-
- private:
-  bool had_path_ = false;
-  std::string old_path_;
-};
 
 std::string plot_error(const std::filesystem::path& csv, const std::filesystem::path& out) {
   try {
@@ -52,7 +28,7 @@ TEST(GnuplotErrors, MissingGnuplotIsReportedAndScriptsAreKept) {
   ScratchDir dir;
   write_synthetic_flight(dir.path() / "flight.csv", test::SyntheticFlight{});
   std::filesystem::create_directories(dir.path() / "empty_bin");
-  PathOverride path(dir.path() / "empty_bin");
+  const pf::test::ScopedEnv path("PATH", (dir.path() / "empty_bin").string());
 
   EXPECT_FALSE(gnuplot_available());
   const std::string message = plot_error(dir.path() / "flight.csv", dir.path() / "out");
@@ -76,12 +52,11 @@ TEST(GnuplotErrors, FailingGnuplotReportsItsErrorLine) {
             "exit 3\n";
   }
   ASSERT_EQ(::chmod((bin / "gnuplot").c_str(), 0755), 0);
-  PathOverride path(bin);
+  const pf::test::ScopedEnv path("PATH", bin.string());
 
   ASSERT_TRUE(gnuplot_available());
   const std::string message = plot_error(dir.path() / "flight.csv", dir.path() / "out");
-  EXPECT_NE(message.find("\"fig3_trajectory.gp\" line 7: fake failure for the test"),
-            std::string::npos)
+  EXPECT_NE(message.find("\"fig3_trajectory.gp\" line 7: fake failure for the test"), std::string::npos)
       << message;
   EXPECT_NE(message.find("exit code 3"), std::string::npos) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << "must be one line: " << message;
