@@ -113,7 +113,6 @@ NetworkSetup parse_network_setup(const char* network, const char* address, const
           ") has no secure discovery server; 2.10 brought it");
     }
     s.discovery = NetworkSetup::Discovery::Peers;
-    if (!s.servers.empty()) s.why_peers = "DDS-Security: this Fast DDS has no secure discovery server";
     return s;
   }
   if (!s.servers.empty()) return s;
@@ -202,7 +201,8 @@ std::string describe(const NetworkSetup& setup) {
   if (setup.discovery == NetworkSetup::Discovery::Peers) {
     out += ", discovery through the peers";
     for (const auto& p : setup.peers) out += " " + p;
-    if (!setup.why_peers.empty()) out += " (" + setup.why_peers + ")";
+    // Servers given and peers used: only DDS-Security on a Fast DDS without a secure server does that.
+    if (!setup.servers.empty()) out += " (DDS-Security: this Fast DDS has no secure discovery server)";
     return out;
   }
   out += ", discovery servers";

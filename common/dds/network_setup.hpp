@@ -31,8 +31,7 @@ struct NetworkSetup {
   std::string address;                   // lab: this host's address on the lab network
   std::vector<NetworkEndpoint> servers;  // lab: discovery servers, in id order
   std::vector<std::string> peers;        // lab: every host's address
-  Discovery discovery = Discovery::Servers;
-  std::string why_peers;  // lab, Peers while servers were given: why they are not used
+  Discovery discovery = Discovery::Servers;  // Peers with servers given: DDS-Security, no secure server
 };
 
 // True where Fast DDS can run a discovery server with DDS-Security (2.10 and later).

@@ -12,7 +12,7 @@ gtest_discover_tests(pf_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integ
 add_library(pf_realtime_stack STATIC realtime_stack.cpp)
 target_include_directories(pf_realtime_stack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pf_realtime_stack PUBLIC pf_dds PRIVATE pf_warnings)
-add_executable(pf_realtime_fault_tests realtime_fault_test.cpp)
+add_executable(pf_realtime_fault_tests realtime_fault_test.cpp process_harness_test.cpp)
 target_link_libraries(pf_realtime_fault_tests PRIVATE pf_realtime_stack pf_test_files GTest::gtest_main
                       nlohmann_json::nlohmann_json pf_warnings)
 add_dependencies(pf_realtime_fault_tests pf-plant pf-mocap pf-setpoint pf-controller pf-logger pf-vehicle-ctl pf-bag)

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -31,6 +33,62 @@ std::string read_text(const std::filesystem::path& path) {
   return text.str();
 }
 
+// The children spawned here and not yet reaped, so that a SIGTERM or SIGINT to the test (a ctest
+// timeout, a Ctrl-C) passes on to them, by PID, before the test dies: otherwise a stack, or a
+// launcher holding network namespaces, would outlive it. Slots, not a container: the handler reads
+// them, and may only do what is async-signal-safe.
+constexpr std::size_t kChildSlots = 64;
+std::array<std::atomic<pid_t>, kChildSlots> g_children{};
+
+extern "C" void pass_stop_to_children(int sig) {
+  for (auto& slot : g_children) {
+    const pid_t pid = slot.load();
+    if (pid > 0) ::kill(pid, SIGTERM);
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+void install_stop_forwarding() {
+  static const bool installed = [] {
+    for (const int sig : {SIGTERM, SIGINT}) {
+      struct sigaction old {};
+      // Leaves alone a handler somebody else installed.
+      if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) {
+        struct sigaction forward {};
+        forward.sa_handler = pass_stop_to_children;
+        ::sigemptyset(&forward.sa_mask);
+        ::sigaction(sig, &forward, nullptr);
+      }
+    }
+    return true;
+  }();
+  (void)installed;
+}
+
+void remember_child(pid_t pid) {
+  install_stop_forwarding();
+  for (auto& slot : g_children) {
+    pid_t empty = 0;
+    if (slot.compare_exchange_strong(empty, pid)) return;
+  }
+  // All slots taken: this child is still killed by its owner, just not passed a stop signal.
+}
+
+void forget_child(pid_t pid) {
+  for (auto& slot : g_children) {
+    pid_t expected = pid;
+    if (slot.compare_exchange_strong(expected, 0)) return;
+  }
+}
+
+// waitpid that forgets a reaped child.
+pid_t reap(pid_t pid, int* status, int flags) {
+  const pid_t r = ::waitpid(pid, status, flags);
+  if (r == pid || (r < 0 && errno == ECHILD)) forget_child(pid);
+  return r;
+}
+
 // posix_spawn with stdin from /dev/null and stdout/stderr into the given files (the same file for
 // both when they are equal).
 pid_t spawn_with_files(const std::vector<std::string>& args, const std::filesystem::path& out,
@@ -47,10 +105,14 @@ pid_t spawn_with_files(const std::vector<std::string>& args, const std::filesyst
   } else {
     posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   }
+  // Nothing else: not the test's DDS sockets (a child holding them keeps the test's ports alive
+  // after the test, and receives on them), nor another child's pipes.
+  posix_spawn_file_actions_addclosefrom_np(&actions, 3);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) errno = rc;  // posix_spawn reports its error instead of setting errno
+  if (rc == 0) remember_child(pid);
   return rc == 0 ? pid : -1;
 }
 
@@ -76,7 +138,7 @@ Process::~Process() {
   if (pid_ > 0 && !status_) {
     ::kill(pid_, SIGKILL);
     int st = 0;
-    ::waitpid(pid_, &st, 0);
+    reap(pid_, &st, 0);
   }
 }
 
@@ -90,7 +152,7 @@ bool Process::spawn(const std::vector<std::string>& argv, const std::filesystem:
 bool Process::running() {
   if (pid_ <= 0 || status_) return false;
   int st = 0;
-  const pid_t r = ::waitpid(pid_, &st, WNOHANG);
+  const pid_t r = reap(pid_, &st, WNOHANG);
   if (r == 0) return true;
   if (r == pid_) status_ = st;
   return false;
@@ -122,12 +184,15 @@ int run_program(const std::vector<std::string>& argv, const std::filesystem::pat
   const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(timeout);
   int st = 0;
   for (;;) {
-    const pid_t r = ::waitpid(pid, &st, WNOHANG);
+    const pid_t r = reap(pid, &st, WNOHANG);
     if (r == pid) break;
-    if (r < 0) return -1;
+    if (r < 0) {
+      forget_child(pid);
+      return -1;
+    }
     if (Clock::now() >= end) {
       ::kill(pid, SIGKILL);
-      ::waitpid(pid, &st, 0);
+      reap(pid, &st, 0);
       return -1;
     }
     std::this_thread::sleep_for(10ms);

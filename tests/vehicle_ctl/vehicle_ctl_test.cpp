@@ -39,6 +39,7 @@ pf::msg::VehicleStatus published(const pf::vehicle::Vehicle& v, uint64_t now_ns,
   m.arming(static_cast<uint8_t>(s.arming));
   m.motors_on(s.motors_on);
   m.command_fresh(s.command_fresh);
+  m.commands_late(s.commands_late);
   m.armable(s.armable);
   m.commands_accepted(s.commands_accepted);
   m.commands_refused(s.commands_refused);
@@ -276,9 +277,9 @@ TEST(VehicleCtlStatus, PrintsBothStatusesOrSaysWhichIsMissing) {
   const auto s = published(v, 12 * kMs);
   const auto c = controller(pf::msg::MODE_FLYING, true, "");
   const std::string text = status_text(1, s, c);
-  for (const std::string part :
-       {"vehicle 1: armed, motors on, commands fresh yes, armable no", "reason: armed: applying commands",
-        "last control from: pf-launch", "1 accepted, 1 refused", "controller: FLYING, inputs fresh yes"}) {
+  for (const std::string part : {"vehicle 1: armed, motors on, commands fresh yes, late no, armable no",
+                                 "reason: armed: applying commands", "last control from: pf-launch",
+                                 "1 accepted, 1 refused", "controller: FLYING, inputs fresh yes"}) {
     EXPECT_NE(text.find(part), std::string::npos) << part << " in\n" << text;
   }
   EXPECT_NE(status_text(1, s, std::nullopt).find("controller: no pf/controller/status heard"),
@@ -290,9 +291,25 @@ TEST(VehicleCtlStatus, PrintsBothStatusesOrSaysWhichIsMissing) {
   EXPECT_EQ(json["vehicle"]["arming_code"], 1);
   EXPECT_TRUE(json["vehicle"]["motors_on"].get<bool>());
   EXPECT_EQ(json["vehicle"]["last_control_sender"], "pf-launch");
+  EXPECT_FALSE(json["vehicle"]["commands_late"].get<bool>());
   EXPECT_EQ(json["controller"]["mode"], "FLYING");
   EXPECT_TRUE(status_json(1, s, std::nullopt)["controller"].is_null());
   EXPECT_EQ(json.dump().find('\n'), std::string::npos) << "one line per object";
+}
+
+TEST(VehicleCtlStatus, SaysWhenCommandsAreLateBeforeTheCut) {
+  pf::vehicle::SafetyConfig safety;
+  safety.command_late_s = 0.005;
+  QuietVehicle v(safety);
+  v.submit(command(10 * kMs, true), 10 * kMs);
+  ASSERT_TRUE(v.control(pf::vehicle::ControlAction::Arm, "op", 10 * kMs).accepted);
+  v.submit(command(12 * kMs, true), 12 * kMs);
+  v.tick(20 * kMs);  // 8 ms without a command: late, not yet stale (50 ms)
+  const auto s = published(v, 20 * kMs);
+  ASSERT_TRUE(s.commands_late());
+  const std::string text = status_text(1, s, std::nullopt);
+  EXPECT_NE(text.find("motors on, commands fresh yes, late yes"), std::string::npos) << text;
+  EXPECT_TRUE(status_json(1, s, std::nullopt)["vehicle"]["commands_late"].get<bool>());
 }
 
 TEST(VehicleCtlStatus, WatchReprintsOnStateChangesNotOnCounters) {
@@ -305,6 +322,10 @@ TEST(VehicleCtlStatus, WatchReprintsOnStateChangesNotOnCounters) {
   EXPECT_NE(watch_key(a, std::nullopt), watch_key(b, std::nullopt));
   b = a;
   b.reason("commands stale");
+  EXPECT_NE(watch_key(a, std::nullopt), watch_key(b, std::nullopt));
+  // Commands late is the early warning before the stale cut: worth a line of its own.
+  b = a;
+  b.commands_late(true);
   EXPECT_NE(watch_key(a, std::nullopt), watch_key(b, std::nullopt));
   EXPECT_NE(watch_key(a, controller(pf::msg::MODE_IDLE, true, "")),
             watch_key(a, controller(pf::msg::MODE_FLYING, true, "")));

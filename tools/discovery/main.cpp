@@ -80,12 +80,21 @@ int main(int argc, char** argv) {
     }
     pf::dds::Participant participant(common.domain, "pf-discovery",
                                      pf::dds::participant_profile_for(pf::dds::QosSet::Realtime), id);
-    marker.touch();
+    // A marker that cannot be kept costs only the wait of a later restart: never the server.
+    bool marker_failed = false;
+    const auto keep_marker = [&] {
+      try {
+        marker.touch();
+        marker_failed = false;
+      } catch (const std::exception& e) {
+        if (!marker_failed) spdlog::warn("{} (a restart soon after will not wait for the lease)", e.what());
+        marker_failed = true;
+      }
+    };
+    keep_marker();
     spdlog::info("discovery server {} on {}:{} (domain {})", id, network.servers.at(id).address,
                  network.servers.at(id).port, common.domain);
-    while (!pf::dds::StopSignal::wait_for(pf::dds::kDiscoveryAlivePeriod)) {
-      marker.touch();
-    }
+    while (!pf::dds::StopSignal::wait_for(pf::dds::kDiscoveryAlivePeriod)) keep_marker();
     spdlog::info("stopping");
     return 0;
   });

@@ -252,6 +252,7 @@ nlohmann::json vehicle_json(const pf::msg::VehicleStatus& s) {
   out["arming_code"] = s.arming();
   out["motors_on"] = s.motors_on();
   out["command_fresh"] = s.command_fresh();
+  out["commands_late"] = s.commands_late();
   out["armable"] = s.armable();
   out["commands_accepted"] = s.commands_accepted();
   out["commands_refused"] = s.commands_refused();
@@ -282,7 +283,8 @@ std::string status_text(uint32_t vehicle, const std::optional<pf::msg::VehicleSt
   if (v) {
     const std::string sender = v->last_control_sender().to_string();
     out << arming_name(v->arming()) << ", motors " << (v->motors_on() ? "on" : "off") << ", commands fresh "
-        << yes_no(v->command_fresh()) << ", armable " << yes_no(v->armable()) << "\n"
+        << yes_no(v->command_fresh()) << ", late " << yes_no(v->commands_late()) << ", armable "
+        << yes_no(v->armable()) << "\n"
         << "  reason: " << v->reason().to_string() << "\n"
         << "  last control from: " << (sender.empty() ? "(none)" : sender) << "\n"
         << "  commands: " << v->commands_accepted() << " accepted, " << v->commands_refused() << " refused, "
@@ -315,8 +317,8 @@ std::string watch_key(const std::optional<pf::msg::VehicleStatus>& v,
                       const std::optional<pf::msg::ControllerStatus>& c) {
   std::ostringstream key;
   if (v) {
-    key << int(v->arming()) << v->motors_on() << v->command_fresh() << v->armable() << '|'
-        << v->reason().to_string() << '|' << v->last_control_sender().to_string();
+    key << int(v->arming()) << v->motors_on() << v->command_fresh() << v->commands_late() << v->armable()
+        << '|' << v->reason().to_string() << '|' << v->last_control_sender().to_string();
   }
   key << '#';
   if (c) key << int(c->mode()) << c->inputs_fresh() << '|' << c->mode_reason().to_string();
