@@ -2,8 +2,6 @@
 // PX4: heartbeat + thrust, DO_SET_MODE OFFBOARD, ARM, then the heartbeat stops.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <atomic>
 #include <chrono>
@@ -16,8 +14,7 @@
 #include "dds/participant.hpp"
 #include "px4_emulator/commander.hpp"
 #include "px4_emulator/px4_codec.hpp"
-
-extern char** environ;
+#include "realtime_stack.hpp"
 
 using namespace pf::px4emu;
 using namespace std::chrono_literals;
@@ -32,29 +29,6 @@ std::uint64_t realtime_us() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000ull + static_cast<std::uint64_t>(ts.tv_nsec) / 1000;
 }
 
-class Process {
- public:
-  explicit Process(std::vector<std::string> args) {
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
-  }
-  ~Process() { stop(); }
-  int stop() {
-    if (pid_ <= 0) return -1;
-    kill(pid_, SIGTERM);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  bool running() const { return pid_ > 0; }
-
- private:
-  pid_t pid_ = -1;
-};
-
 struct LastStatus {
   std::mutex mutex;
   std::optional<VehicleStatus> status;
@@ -67,9 +41,10 @@ struct LastStatus {
 TEST(Px4EmulatorProcess, OffboardArmFlyAndHeartbeatLoss) {
   const std::string report = ::testing::TempDir() + "px4_emulator_dds_test.json";
   std::remove(report.c_str());
-  Process emulator({PF_PX4_EMULATOR_BIN, "--domain", std::to_string(kDomain), "--report", report,
-                    "--duration", "30", "--log-level", "info"});
-  ASSERT_TRUE(emulator.running());
+  pf::test::rt::Process emulator;
+  ASSERT_TRUE(emulator.spawn({PF_PX4_EMULATOR_BIN, "--domain", std::to_string(kDomain), "--report", report,
+                              "--duration", "30", "--log-level", "info"},
+                             ::testing::TempDir() + "px4_emulator_dds_test.log"));
 
   pf::dds::Participant p(kDomain, "px4-emulator-test");
   const Release r = Release::V1_15;
@@ -169,7 +144,11 @@ TEST(Px4EmulatorProcess, OffboardArmFlyAndHeartbeatLoss) {
     EXPECT_TRUE(seen.status->failsafe);
   }
   std::this_thread::sleep_for(700ms);  // a report period
-  EXPECT_EQ(emulator.stop(), 0);
+  ASSERT_TRUE(emulator.signal(SIGTERM));
+  const auto ended = emulator.wait(pf::test::rt::Seconds(30.0));
+  EXPECT_TRUE(pf::test::rt::exited_zero(ended))
+      << (ended ? pf::test::rt::describe_status(*ended) : "still running") << "; log "
+      << emulator.log().string();
 
   std::ifstream in(report);
   ASSERT_TRUE(in.good());
