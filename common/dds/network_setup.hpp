@@ -28,9 +28,9 @@ struct NetworkSetup {
   enum class Kind { Loopback, Lab };
   enum class Discovery { Servers, Peers };
   Kind kind = Kind::Loopback;
-  std::string address;                   // lab: this host's address on the lab network
-  std::vector<NetworkEndpoint> servers;  // lab: discovery servers, in id order
-  std::vector<std::string> peers;        // lab: every host's address
+  std::string address;                       // lab: this host's address on the lab network
+  std::vector<NetworkEndpoint> servers;      // lab: discovery servers, in id order
+  std::vector<std::string> peers;            // lab: every host's address
   Discovery discovery = Discovery::Servers;  // Peers with servers given: DDS-Security, no secure server
 };
 

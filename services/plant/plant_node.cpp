@@ -347,14 +347,14 @@ void PlantNode::report_latency() const {
   if (run_dir == nullptr) return;
   const std::string path = std::string(run_dir) + "/latency-pf-plant.json";
   const nlohmann::json report = {{"node", "pf-plant"},
-                                  {"period_ns", timing_.attitude_period_ns},
-                                  {"answered", s.answered},
-                                  {"missed", s.missed},
-                                  {"longest_missed_streak", s.longest_missed_streak},
-                                  {"p50_us", s.p50_us},
-                                  {"p99_us", s.p99_us},
-                                  {"p999_us", s.p999_us},
-                                  {"max_us", s.max_us}};
+                                 {"period_ns", timing_.attitude_period_ns},
+                                 {"answered", s.answered},
+                                 {"missed", s.missed},
+                                 {"longest_missed_streak", s.longest_missed_streak},
+                                 {"p50_us", s.p50_us},
+                                 {"p99_us", s.p99_us},
+                                 {"p999_us", s.p999_us},
+                                 {"max_us", s.max_us}};
   std::ofstream out(path);
   out << report.dump() << "\n";
   if (!out) spdlog::warn("cannot write {}", path);
