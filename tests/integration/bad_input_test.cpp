@@ -1,15 +1,15 @@
 // Bad input is refused with the file, the key and the reason, or — at run time — dropped, counted
 // and logged while the vehicle keeps its last valid set-point.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <condition_variable>
 #include <functional>
-#include <optional>
 #include <mutex>
+#include <optional>
 
 #include "dds/app.hpp"
 #include "stack_harness.hpp"
@@ -21,8 +21,9 @@ namespace {
 std::string refusal_of(const std::string& mission_yaml, const std::string& name) {
   const auto dir = fresh_dir("bad-mission-" + name);
   write_file(dir / "mission.yaml", mission_yaml);
-  const auto r = run(quote(bin("pf-setpoint")) + " --domain 131 --mission " + quote((dir / "mission.yaml").string()),
-                     (dir / "err").string());
+  const auto r =
+      run(quote(bin("pf-setpoint")) + " --domain 131 --mission " + quote((dir / "mission.yaml").string()),
+          (dir / "err").string());
   EXPECT_NE(r.exit_code, 0);
   return read_file(dir / "err");
 }
@@ -30,11 +31,14 @@ std::string refusal_of(const std::string& mission_yaml, const std::string& name)
 }  // namespace
 
 TEST(BadInput, MissionWithNanUnknownKeyOrOutOfRangeIsRefusedAtStart) {
-  const std::string nan = refusal_of("waypoints:\n  - {t: 0, position: [0, 0, 1]}\n  - {t: 5, position: [.nan, 0, 1]}\n", "nan");
-  EXPECT_NE(nan.find("mission.yaml: waypoints[1].position[0]: expected a finite number"), std::string::npos) << nan;
+  const std::string nan =
+      refusal_of("waypoints:\n  - {t: 0, position: [0, 0, 1]}\n  - {t: 5, position: [.nan, 0, 1]}\n", "nan");
+  EXPECT_NE(nan.find("mission.yaml: waypoints[1].position[0]: expected a finite number"), std::string::npos)
+      << nan;
   const std::string unknown = refusal_of("waypoints:\n  - {t: 0, position: [0, 0, 1], hold: 3}\n", "unknown");
   EXPECT_NE(unknown.find("waypoints[0].hold: unknown key"), std::string::npos) << unknown;
-  const std::string range = refusal_of("waypoints:\n  - {t: 0, position: [0, 0, 1], yaw_deg: 720}\n", "range");
+  const std::string range =
+      refusal_of("waypoints:\n  - {t: 0, position: [0, 0, 1], yaw_deg: 720}\n", "range");
   EXPECT_NE(range.find("waypoints[0].yaw_deg: value 720 is out of range"), std::string::npos) << range;
   // One line, not a dump.
   EXPECT_EQ(std::count(range.begin(), range.end(), '\n'), 1) << range;
@@ -106,10 +110,12 @@ TEST(BadInput, NanSetpointAtRunTimeIsDroppedCountedAndTheLastValidOneKept) {
       lock.unlock();
       poses.write(pose);
       lock.lock();
-      if (!cv.wait_for(lock, std::chrono::seconds(1), [&] { return statuses.size() > before; })) return std::nullopt;
+      if (!cv.wait_for(lock, std::chrono::seconds(1), [&] { return statuses.size() > before; }))
+        return std::nullopt;
       return statuses.back();
     };
-    auto poll_until = [&](uint64_t first_stamp, const std::function<bool(const pf::msg::ControllerStatus&)>& done) {
+    auto poll_until = [&](uint64_t first_stamp,
+                          const std::function<bool(const pf::msg::ControllerStatus&)>& done) {
       std::optional<pf::msg::ControllerStatus> last;
       for (uint64_t i = 0; i < 120; ++i) {
         if (auto st = status_after_pose(first_stamp + i)) {

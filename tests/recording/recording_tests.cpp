@@ -1,12 +1,12 @@
 // The MCAP recording end to end: an independent reader agrees with the CSV files, nothing any
 // process published is missing, damaged files never crash pf-bag, a killed logger's file is
 // salvaged and recovered.
+#include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <algorithm>
 #include <atomic>
@@ -15,12 +15,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "csv_table.hpp"
 #include "dds/topics.hpp"
@@ -42,7 +40,8 @@ std::string csv_name(std::string topic) {
 // A short lockstep lab flight recorded to DIR/recording.mcap (and CSV in DIR/logger).
 fs::path record_lab_flight(const std::string& name, int domain, const std::string& duration) {
   const fs::path dir = fresh_dir(name);
-  const auto result = launch(source("services/launch/square_lab.yaml"), dir, domain, {"duration=" + duration});
+  const auto result =
+      launch(source("services/launch/square_lab.yaml"), dir, domain, {"duration=" + duration});
   EXPECT_EQ(result.exit_code, 0) << "pf-launch failed; logs in " << dir;
   EXPECT_TRUE(fs::exists(dir / "recording.mcap")) << dir;
   return dir;
@@ -112,11 +111,13 @@ void expect_row_matches(const std::string& topic, const CsvTable& table, const j
 TEST(Recording, IndependentReaderAgreesWithCsv) {
   const fs::path dir = record_lab_flight("independent", 140, "2");
   const std::string deps = PF_RECORDING_NODE_DEPS;
-  const auto install = run("bash " + quote(source("tests/recording/node_deps.sh")) + " " + quote(deps) + " 2>&1");
+  const auto install =
+      run("bash " + quote(source("tests/recording/node_deps.sh")) + " " + quote(deps) + " 2>&1");
   ASSERT_EQ(install.exit_code, 0) << "npm install of @mcap/core / @foxglove/omgidl-* into " << deps
-                                  << " failed, so the independent reader cannot run:\n" << install.out;
-  const auto read = run("node " + quote(source("tests/recording/read_recording.cjs")) + " " + quote(deps) + " " +
-                            quote((dir / "recording.mcap").string()),
+                                  << " failed, so the independent reader cannot run:\n"
+                                  << install.out;
+  const auto read = run("node " + quote(source("tests/recording/read_recording.cjs")) + " " + quote(deps) +
+                            " " + quote((dir / "recording.mcap").string()),
                         (dir / "node.err").string());
   ASSERT_EQ(read.exit_code, 0) << read_file(dir / "node.err");
   const json result = last_json_line(read.out);
@@ -159,7 +160,8 @@ TEST(Recording, NothingLostAt1kHz) {
   std::vector<std::string> nodes;
   const auto published = published_counts(dir, nodes);
   for (const char* node : {"pf-plant", "pf-mocap", "pf-setpoint", "pf-controller"}) {
-    EXPECT_NE(std::find(nodes.begin(), nodes.end(), node), nodes.end()) << "no published-" << node << ".json in " << dir;
+    EXPECT_NE(std::find(nodes.begin(), nodes.end(), node), nodes.end())
+        << "no published-" << node << ".json in " << dir;
   }
   // 60 s at 1 kHz: the plant's IMU alone is 60 001 samples.
   EXPECT_GE(published.at("pf/vehicle/imu"), 60'000u);
@@ -169,13 +171,14 @@ TEST(Recording, NothingLostAt1kHz) {
   // The END clock sample carries how many poses the run consists of. pf-mocap publishes one more
   // pose (the one at the final step) and exits at once on END, so that last one can miss the
   // logger; it lies outside the run the plant ends.
-  const auto exported = run(quote(bin("pf-bag")) + " export " + quote((dir / "recording.mcap").string()) + " --csv " +
-                            quote((dir / "exported").string()));
+  const auto exported = run(quote(bin("pf-bag")) + " export " + quote((dir / "recording.mcap").string()) +
+                            " --csv " + quote((dir / "exported").string()));
   ASSERT_EQ(exported.exit_code, 0);
   const CsvTable clock = read_csv(dir / "exported" / csv_name("pf/lockstep/clock"));
   ASSERT_FALSE(clock.rows.empty());
   const auto column = [&](const std::string& name) {
-    return static_cast<std::size_t>(std::find(clock.header.begin(), clock.header.end(), name) - clock.header.begin());
+    return static_cast<std::size_t>(std::find(clock.header.begin(), clock.header.end(), name) -
+                                    clock.header.begin());
   };
   ASSERT_EQ(clock.rows.back()[column("phase")], "2") << "last clock sample is not END";
   const std::uint64_t run_poses = std::stoull(clock.rows.back()[column("mocap_count")]);
@@ -190,7 +193,8 @@ TEST(Recording, NothingLostAt1kHz) {
       EXPECT_LE(recorded(topic), n) << topic;
       EXPECT_GE(recorded(topic) + nodes.size(), n) << topic;
     } else {
-      EXPECT_EQ(recorded(topic), n) << topic << ": recorded vs published (sum of published-*.json in " << dir << ")";
+      EXPECT_EQ(recorded(topic), n) << topic << ": recorded vs published (sum of published-*.json in " << dir
+                                    << ")";
     }
   }
 }
@@ -205,16 +209,22 @@ TEST(Recording, DamagedFilesNeverCrashPfBag) {
   auto check = [&](const std::string& bytes, const std::string& what) {
     const fs::path file = work / "case.mcap";
     const fs::path err = work / "case.err";
-    { std::ofstream(file, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size())); }
+    {
+      std::ofstream(file, std::ios::binary | std::ios::trunc)
+          .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    }
     // A guard rather than a timing assertion: a hang shows up as exit 124, not as a slow test.
-    const auto r = run("timeout 60 " + quote(bin("pf-bag")) + " info " + quote(file.string()) + " >/dev/null", err.string());
+    const auto r = run("timeout 60 " + quote(bin("pf-bag")) + " info " + quote(file.string()) + " >/dev/null",
+                       err.string());
     const std::string stderr_text = read_file(err);
-    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << what << ": exit " << r.exit_code << "\n" << stderr_text;
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << what << ": exit " << r.exit_code << "\n"
+                                                      << stderr_text;
     if (r.exit_code == 1) {
       ++corrupted_errors;
       const auto first_newline = stderr_text.find('\n');
       EXPECT_EQ(first_newline, stderr_text.size() - 1) << what << ": not one line:\n" << stderr_text;
-      EXPECT_NE(stderr_text.find("offset"), std::string::npos) << what << ": no offset named: " << stderr_text;
+      EXPECT_NE(stderr_text.find("offset"), std::string::npos)
+          << what << ": no offset named: " << stderr_text;
     }
   };
   constexpr int kCases = 60;
@@ -224,7 +234,8 @@ TEST(Recording, DamagedFilesNeverCrashPfBag) {
   }
   for (int i = 0; i < kCases; ++i) {
     std::string flipped = original;
-    const std::size_t at = (original.size() - 1) * static_cast<std::size_t>(i) / kCases + static_cast<std::size_t>(i % 7);
+    const std::size_t at =
+        (original.size() - 1) * static_cast<std::size_t>(i) / kCases + static_cast<std::size_t>(i % 7);
     flipped[at] = static_cast<char>(flipped[at] ^ (1 << (i % 8)));
     check(flipped, "bit " + std::to_string(i % 8) + " flipped at offset " + std::to_string(at));
   }
@@ -249,10 +260,10 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
 TEST(Recording, KilledLoggerIsSalvagedAndRecovered) {
   const fs::path dir = fresh_dir("killed");
   const fs::path recording = dir / "killed.mcap";
-  const pid_t logger = spawn({bin("pf-logger"), "--domain", "143", "--clock", "realtime", "--format", "mcap", "--mcap",
-                              recording.string(),
-                              "--out", (dir / "logger").string(), "--chunk-size", "4096"},
-                             dir / "logger.log");
+  const pid_t logger =
+      spawn({bin("pf-logger"), "--domain", "143", "--clock", "realtime", "--format", "mcap", "--mcap",
+             recording.string(), "--out", (dir / "logger").string(), "--chunk-size", "4096"},
+            dir / "logger.log");
   ASSERT_GT(logger, 0);
   std::atomic<bool> flight_done{false};
   CommandResult flight;
@@ -283,8 +294,9 @@ TEST(Recording, KilledLoggerIsSalvagedAndRecovered) {
   EXPECT_GT(salvaged_messages, 0u);
 
   const fs::path recovered = dir / "recovered.mcap";
-  const auto r = run(quote(bin("pf-bag")) + " recover " + quote(recording.string()) + " " + quote(recovered.string()),
-                     (dir / "recover.err").string());
+  const auto r =
+      run(quote(bin("pf-bag")) + " recover " + quote(recording.string()) + " " + quote(recovered.string()),
+          (dir / "recover.err").string());
   ASSERT_EQ(r.exit_code, 0) << read_file(dir / "recover.err");
   const json clean = bag_info_json(recovered, &exit_code, (dir / "clean.err").string());
   ASSERT_EQ(exit_code, 0) << read_file(dir / "clean.err");

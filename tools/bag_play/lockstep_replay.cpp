@@ -1,6 +1,9 @@
 // "Replay closes the loop": a recorded lockstep flight's inputs (set-points, poses, IMU) are fed
 // to a fresh pf-controller step by step, exactly as the plant did, and its commands are
 // recorded. A deterministic controller must then answer with the very same commands.
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -13,9 +16,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
-#include <spdlog/spdlog.h>
 
 #include "bag_play/play_options.hpp"
 #include "bag_play/recorded_channels.hpp"
@@ -32,244 +32,261 @@ namespace pf::bag {
 namespace {
 
 struct RecordedSample {
-    std::vector<std::uint8_t> bytes;
-    std::uint64_t stamp_ns = 0;
+  std::vector<std::uint8_t> bytes;
+  std::uint64_t stamp_ns = 0;
 };
 
 struct Step {
-    std::uint64_t step = 0;
-    std::uint64_t stamp_ns = 0;
-    // From the recorded clocks (see load); when absent, inputs stamped <= stamp_ns are due.
-    std::optional<std::uint64_t> mocap_count;
-    std::optional<std::uint64_t> setpoint_count;
+  std::uint64_t step = 0;
+  std::uint64_t stamp_ns = 0;
+  // From the recorded clocks (see load); when absent, inputs stamped <= stamp_ns are due.
+  std::optional<std::uint64_t> mocap_count;
+  std::optional<std::uint64_t> setpoint_count;
 };
 
 template <class PubSubType>
 typename PubSubType::type decode(const std::vector<std::uint8_t>& bytes, const std::string& where) {
-    PubSubType type;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-    std::copy(bytes.begin(), bytes.end(), payload.data);
-    payload.length = static_cast<std::uint32_t>(bytes.size());
-    typename PubSubType::type sample;
-    if (!type.deserialize(&payload, &sample)) throw std::runtime_error(where + ": CDR bytes do not decode as " + type.getName());
-    return sample;
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::copy(bytes.begin(), bytes.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  typename PubSubType::type sample;
+  if (!type.deserialize(&payload, &sample))
+    throw std::runtime_error(where + ": CDR bytes do not decode as " + type.getName());
+  return sample;
 }
 
 struct Recording {
-    std::vector<RecordedSample> setpoints, poses, imus;
-    std::vector<Step> steps;
-    std::optional<pf::msg::LockstepClock> end_clock;
-    std::string setpoint_type, pose_type, imu_type;
+  std::vector<RecordedSample> setpoints, poses, imus;
+  std::vector<Step> steps;
+  std::optional<pf::msg::LockstepClock> end_clock;
+  std::string setpoint_type, pose_type, imu_type;
 };
 
 Recording load(const std::filesystem::path& file) {
-    pf::mcap::Reader reader;
-    open_recording(reader, file);
-    const auto channels = recorded_channels(file, reader.summary());
-    Recording rec;
-    std::vector<pf::msg::LockstepClock> clocks;
-    reader.for_each_message([&](const pf::mcap::MessageView& m) {
-        const auto& channel = channels.at(m.channel_id);
-        const auto* data = reinterpret_cast<const std::uint8_t*>(m.data.data());
-        std::vector<std::uint8_t> bytes(data, data + m.data.size());
-        const std::string where = file.string() + ": " + channel.topic + " message " + std::to_string(m.sequence);
-        if (channel.topic == pf::dds::kSetpoint) {
-            rec.setpoint_type = channel.type_name;
-            auto s = decode<pf::msg::SetpointPubSubType>(bytes, where);
-            rec.setpoints.push_back({std::move(bytes), s.stamp_ns()});
-        } else if (channel.topic == pf::dds::kMocapPose) {
-            rec.pose_type = channel.type_name;
-            auto p = decode<pf::msg::MocapPosePubSubType>(bytes, where);
-            rec.poses.push_back({std::move(bytes), p.stamp_ns()});
-        } else if (channel.topic == pf::dds::kImu) {
-            rec.imu_type = channel.type_name;
-            auto i = decode<pf::msg::ImuStatePubSubType>(bytes, where);
-            rec.imus.push_back({std::move(bytes), i.stamp_ns()});
-        } else if (channel.topic == pf::dds::kLockstepClock) {
-            clocks.push_back(decode<pf::msg::LockstepClockPubSubType>(bytes, where));
-        }
-    });
-    if (rec.imus.empty()) throw std::runtime_error(file.string() + ": no " + std::string(pf::dds::kImu) + " messages to replay");
-    // Steps come from the IMU samples (one per step; the plant publishes one more with PHASE_END),
-    // because the recorder may have lost clock samples: the clock is KEEP_LAST and re-sent. The
-    // input counts of a step come from its recorded PHASE_CONTROL sample when there is one (no
-    // sensor published at that step); else from the next step's clock of any phase, whose counts
-    // are what the sensors' acks of this step said.
-    std::map<std::uint64_t, const pf::msg::LockstepClock*> control_by_stamp, any_by_stamp;
-    std::optional<std::uint64_t> last_control_stamp;
-    for (const auto& c : clocks) {
-        if (c.phase() == pf::msg::PHASE_END) {
-            if (!rec.end_clock) rec.end_clock = c;
-        } else if (c.phase() == pf::msg::PHASE_CONTROL) {
-            control_by_stamp.emplace(c.stamp_ns(), &c);
-        }
-        if (c.phase() == pf::msg::PHASE_END && any_by_stamp.count(c.stamp_ns())) continue;
-        any_by_stamp.emplace(c.stamp_ns(), &c);
-        if (c.phase() != pf::msg::PHASE_END) last_control_stamp = std::max(last_control_stamp.value_or(0), c.stamp_ns());
+  pf::mcap::Reader reader;
+  open_recording(reader, file);
+  const auto channels = recorded_channels(file, reader.summary());
+  Recording rec;
+  std::vector<pf::msg::LockstepClock> clocks;
+  reader.for_each_message([&](const pf::mcap::MessageView& m) {
+    const auto& channel = channels.at(m.channel_id);
+    const auto* data = reinterpret_cast<const std::uint8_t*>(m.data.data());
+    std::vector<std::uint8_t> bytes(data, data + m.data.size());
+    const std::string where = file.string() + ": " + channel.topic + " message " + std::to_string(m.sequence);
+    if (channel.topic == pf::dds::kSetpoint) {
+      rec.setpoint_type = channel.type_name;
+      auto s = decode<pf::msg::SetpointPubSubType>(bytes, where);
+      rec.setpoints.push_back({std::move(bytes), s.stamp_ns()});
+    } else if (channel.topic == pf::dds::kMocapPose) {
+      rec.pose_type = channel.type_name;
+      auto p = decode<pf::msg::MocapPosePubSubType>(bytes, where);
+      rec.poses.push_back({std::move(bytes), p.stamp_ns()});
+    } else if (channel.topic == pf::dds::kImu) {
+      rec.imu_type = channel.type_name;
+      auto i = decode<pf::msg::ImuStatePubSubType>(bytes, where);
+      rec.imus.push_back({std::move(bytes), i.stamp_ns()});
+    } else if (channel.topic == pf::dds::kLockstepClock) {
+      clocks.push_back(decode<pf::msg::LockstepClockPubSubType>(bytes, where));
     }
-    for (const auto& imu : rec.imus) {
-        if (rec.end_clock && imu.stamp_ns >= rec.end_clock->stamp_ns()) continue;
-        if (!rec.end_clock && last_control_stamp && imu.stamp_ns > *last_control_stamp) continue;
-        if (!rec.steps.empty() && imu.stamp_ns <= rec.steps.back().stamp_ns) continue;
-        Step step{rec.steps.size(), imu.stamp_ns, {}, {}};
-        if (auto it = control_by_stamp.find(imu.stamp_ns); it != control_by_stamp.end()) {
-            step.step = it->second->step();
-            step.mocap_count = it->second->mocap_count();
-            step.setpoint_count = it->second->setpoint_count();
-        } else if (auto next = any_by_stamp.upper_bound(imu.stamp_ns); next != any_by_stamp.end()) {
-            if (auto same = any_by_stamp.find(imu.stamp_ns); same != any_by_stamp.end()) step.step = same->second->step();
-            step.mocap_count = next->second->mocap_count();
-            step.setpoint_count = next->second->setpoint_count();
-        }
-        rec.steps.push_back(step);
+  });
+  if (rec.imus.empty())
+    throw std::runtime_error(file.string() + ": no " + std::string(pf::dds::kImu) + " messages to replay");
+  // Steps come from the IMU samples (one per step; the plant publishes one more with PHASE_END),
+  // because the recorder may have lost clock samples: the clock is KEEP_LAST and re-sent. The
+  // input counts of a step come from its recorded PHASE_CONTROL sample when there is one (no
+  // sensor published at that step); else from the next step's clock of any phase, whose counts
+  // are what the sensors' acks of this step said.
+  std::map<std::uint64_t, const pf::msg::LockstepClock*> control_by_stamp, any_by_stamp;
+  std::optional<std::uint64_t> last_control_stamp;
+  for (const auto& c : clocks) {
+    if (c.phase() == pf::msg::PHASE_END) {
+      if (!rec.end_clock) rec.end_clock = c;
+    } else if (c.phase() == pf::msg::PHASE_CONTROL) {
+      control_by_stamp.emplace(c.stamp_ns(), &c);
     }
-    return rec;
+    if (c.phase() == pf::msg::PHASE_END && any_by_stamp.count(c.stamp_ns())) continue;
+    any_by_stamp.emplace(c.stamp_ns(), &c);
+    if (c.phase() != pf::msg::PHASE_END)
+      last_control_stamp = std::max(last_control_stamp.value_or(0), c.stamp_ns());
+  }
+  for (const auto& imu : rec.imus) {
+    if (rec.end_clock && imu.stamp_ns >= rec.end_clock->stamp_ns()) continue;
+    if (!rec.end_clock && last_control_stamp && imu.stamp_ns > *last_control_stamp) continue;
+    if (!rec.steps.empty() && imu.stamp_ns <= rec.steps.back().stamp_ns) continue;
+    Step step{rec.steps.size(), imu.stamp_ns, {}, {}};
+    if (auto it = control_by_stamp.find(imu.stamp_ns); it != control_by_stamp.end()) {
+      step.step = it->second->step();
+      step.mocap_count = it->second->mocap_count();
+      step.setpoint_count = it->second->setpoint_count();
+    } else if (auto next = any_by_stamp.upper_bound(imu.stamp_ns); next != any_by_stamp.end()) {
+      if (auto same = any_by_stamp.find(imu.stamp_ns); same != any_by_stamp.end())
+        step.step = same->second->step();
+      step.mocap_count = next->second->mocap_count();
+      step.setpoint_count = next->second->setpoint_count();
+    }
+    rec.steps.push_back(step);
+  }
+  return rec;
 }
 
 class CommandInbox {
-public:
-    void push(const pf::msg::ActuatorCommand& c) {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            inbox_.push_back(c);
-        }
-        cv_.notify_all();
+ public:
+  void push(const pf::msg::ActuatorCommand& c) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      inbox_.push_back(c);
     }
-    // The first command answering `stamp_ns` within `timeout`; older answers are dropped.
-    std::optional<pf::msg::ActuatorCommand> wait_for(std::uint64_t stamp_ns, std::chrono::milliseconds timeout) {
-        pf::dds::StopSignal::WakeGuard wake([this] {
-            std::lock_guard<std::mutex> lock(mutex_);
-            cv_.notify_all();
-        });
-        std::unique_lock<std::mutex> lock(mutex_);
-        const auto deadline = std::chrono::steady_clock::now() + timeout;
-        while (!pf::dds::StopSignal::requested()) {
-            while (!inbox_.empty()) {
-                auto c = inbox_.front();
-                inbox_.pop_front();
-                if (c.state_stamp_ns() == stamp_ns) return c;
-            }
-            if (cv_.wait_until(lock, deadline) == std::cv_status::timeout && inbox_.empty()) return std::nullopt;
-        }
-        return std::nullopt;
+    cv_.notify_all();
+  }
+  // The first command answering `stamp_ns` within `timeout`; older answers are dropped.
+  std::optional<pf::msg::ActuatorCommand> wait_for(std::uint64_t stamp_ns,
+                                                   std::chrono::milliseconds timeout) {
+    pf::dds::StopSignal::WakeGuard wake([this] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      cv_.notify_all();
+    });
+    std::unique_lock<std::mutex> lock(mutex_);
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!pf::dds::StopSignal::requested()) {
+      while (!inbox_.empty()) {
+        auto c = inbox_.front();
+        inbox_.pop_front();
+        if (c.state_stamp_ns() == stamp_ns) return c;
+      }
+      if (cv_.wait_until(lock, deadline) == std::cv_status::timeout && inbox_.empty()) return std::nullopt;
     }
+    return std::nullopt;
+  }
 
-private:
-    std::mutex mutex_;
-    std::condition_variable cv_;
-    std::deque<pf::msg::ActuatorCommand> inbox_;
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<pf::msg::ActuatorCommand> inbox_;
 };
 
 }  // namespace
 
 std::uint64_t play_lockstep_controller(const PlayOptions& options) {
-    if (options.commands_out.empty()) throw std::runtime_error("--lockstep-controller needs --commands-out FILE");
-    const Recording rec = load(options.file);
-    std::ofstream out(options.commands_out, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open " + options.commands_out.string() + " for writing");
+  if (options.commands_out.empty())
+    throw std::runtime_error("--lockstep-controller needs --commands-out FILE");
+  const Recording rec = load(options.file);
+  std::ofstream out(options.commands_out, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot open " + options.commands_out.string() + " for writing");
 
-    CommandInbox inbox;
-    pf::dds::Participant participant(options.domain, "pf-bag-play");
-    auto clock_writer = participant.make_writer<pf::msg::LockstepClockPubSubType>(pf::dds::kLockstepClock);
-    auto command_reader = participant.make_reader<pf::msg::ActuatorCommandPubSubType>(
-        pf::dds::kCommand, [&inbox](const pf::msg::ActuatorCommand& c) { inbox.push(c); });
-    pf::dds::RawPublisher publisher(participant);
-    auto& imu_writer = publisher.add_writer(pf::dds::kImu, rec.imu_type);
-    pf::dds::RawWriter* pose_writer = rec.poses.empty() ? nullptr : &publisher.add_writer(pf::dds::kMocapPose, rec.pose_type);
-    pf::dds::RawWriter* setpoint_writer =
-        rec.setpoints.empty() ? nullptr : &publisher.add_writer(pf::dds::kSetpoint, rec.setpoint_type);
+  CommandInbox inbox;
+  pf::dds::Participant participant(options.domain, "pf-bag-play");
+  auto clock_writer = participant.make_writer<pf::msg::LockstepClockPubSubType>(pf::dds::kLockstepClock);
+  auto command_reader = participant.make_reader<pf::msg::ActuatorCommandPubSubType>(
+      pf::dds::kCommand, [&inbox](const pf::msg::ActuatorCommand& c) { inbox.push(c); });
+  pf::dds::RawPublisher publisher(participant);
+  auto& imu_writer = publisher.add_writer(pf::dds::kImu, rec.imu_type);
+  pf::dds::RawWriter* pose_writer =
+      rec.poses.empty() ? nullptr : &publisher.add_writer(pf::dds::kMocapPose, rec.pose_type);
+  pf::dds::RawWriter* setpoint_writer =
+      rec.setpoints.empty() ? nullptr : &publisher.add_writer(pf::dds::kSetpoint, rec.setpoint_type);
 
-    const auto match_deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.match_timeout_s);
-    auto all_matched = [&] {
-        return command_reader.matched() > 0 && clock_writer.matched() > 0 && imu_writer.matched() > 0 &&
-               (!pose_writer || pose_writer->matched() > 0) && (!setpoint_writer || setpoint_writer->matched() > 0);
-    };
-    while (!all_matched()) {
-        if (pf::dds::StopSignal::wait_for(std::chrono::milliseconds(20))) return 0;
-        if (std::chrono::steady_clock::now() > match_deadline) {
-            throw std::runtime_error("no controller matched on domain " + std::to_string(options.domain) + " within " +
-                                     std::to_string(options.match_timeout_s) + " s (needs readers of imu/pose/setpoint/clock and a command writer)");
-        }
+  const auto match_deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options.match_timeout_s);
+  auto all_matched = [&] {
+    return command_reader.matched() > 0 && clock_writer.matched() > 0 && imu_writer.matched() > 0 &&
+           (!pose_writer || pose_writer->matched() > 0) &&
+           (!setpoint_writer || setpoint_writer->matched() > 0);
+  };
+  while (!all_matched()) {
+    if (pf::dds::StopSignal::wait_for(std::chrono::milliseconds(20))) return 0;
+    if (std::chrono::steady_clock::now() > match_deadline) {
+      throw std::runtime_error("no controller matched on domain " + std::to_string(options.domain) +
+                               " within " + std::to_string(options.match_timeout_s) +
+                               " s (needs readers of imu/pose/setpoint/clock and a command writer)");
     }
+  }
 
-    pf::logger::TypedCodec<pf::msg::ActuatorCommandPubSubType> codec(pf::dds::kCommand);
-    std::string text;
-    for (const auto& column : codec.csv_columns()) text += (text.empty() ? "" : ",") + column;
+  pf::logger::TypedCodec<pf::msg::ActuatorCommandPubSubType> codec(pf::dds::kCommand);
+  std::string text;
+  for (const auto& column : codec.csv_columns()) text += (text.empty() ? "" : ",") + column;
+  text += '\n';
+
+  std::size_t poses_sent = 0, setpoints_sent = 0, imu_next = 0, imus_sent = 0;
+  std::uint64_t answered = 0;
+  const auto step_timeout = std::chrono::duration<double>(options.step_timeout_s);
+  const std::uint32_t vehicle = options.vehicle.value_or(1);
+  auto send = [&](pf::dds::RawWriter& writer, const RecordedSample& sample) {
+    if (!writer.write(sample.bytes.data(), sample.bytes.size())) {
+      throw std::runtime_error("DDS refused a sample on " + writer.topic());
+    }
+  };
+  for (const Step& step : rec.steps) {
+    if (pf::dds::StopSignal::requested()) break;
+    auto inputs_due = [&](const std::vector<RecordedSample>& samples, std::size_t sent,
+                          const std::optional<std::uint64_t>& count) {
+      if (sent >= samples.size()) return false;
+      return count ? sent < *count : samples[sent].stamp_ns <= step.stamp_ns;
+    };
+    while (setpoint_writer && inputs_due(rec.setpoints, setpoints_sent, step.setpoint_count))
+      send(*setpoint_writer, rec.setpoints[setpoints_sent++]);
+    while (pose_writer && inputs_due(rec.poses, poses_sent, step.mocap_count))
+      send(*pose_writer, rec.poses[poses_sent++]);
+    while (imu_next < rec.imus.size() && rec.imus[imu_next].stamp_ns < step.stamp_ns) ++imu_next;
+    if (imu_next == rec.imus.size() || rec.imus[imu_next].stamp_ns != step.stamp_ns) {
+      throw std::runtime_error(options.file.string() + ": no " + std::string(pf::dds::kImu) +
+                               " sample stamped " + std::to_string(step.stamp_ns) + " ns for step " +
+                               std::to_string(step.step));
+    }
+    send(imu_writer, rec.imus[imu_next++]);
+    ++imus_sent;
+
+    pf::msg::LockstepClock clock;
+    clock.vehicle_id(vehicle);
+    clock.step(step.step);
+    clock.stamp_ns(step.stamp_ns);
+    clock.phase(pf::msg::PHASE_CONTROL);
+    clock.mocap_count(poses_sent);
+    clock.setpoint_count(setpoints_sent);
+    clock.imu_count(imus_sent);  // the controller waits for exactly this many IMU samples
+    clock_writer.write(clock);
+    const auto give_up = std::chrono::steady_clock::now() + step_timeout;
+    std::optional<pf::msg::ActuatorCommand> command;
+    while (!(command = inbox.wait_for(step.stamp_ns, std::chrono::milliseconds(500)))) {
+      if (pf::dds::StopSignal::requested()) return answered;
+      if (std::chrono::steady_clock::now() > give_up) {
+        throw std::runtime_error("no command from the controller for step " + std::to_string(step.step) +
+                                 " (stamp " + std::to_string(step.stamp_ns) + " ns) within " +
+                                 std::to_string(options.step_timeout_s) + " s");
+      }
+      clock_writer.write(clock);  // the controller answers a repeated clock again
+    }
+    codec.append_csv_row(&*command, text);
     text += '\n';
-
-    std::size_t poses_sent = 0, setpoints_sent = 0, imu_next = 0, imus_sent = 0;
-    std::uint64_t answered = 0;
-    const auto step_timeout = std::chrono::duration<double>(options.step_timeout_s);
-    const std::uint32_t vehicle = options.vehicle.value_or(1);
-    auto send = [&](pf::dds::RawWriter& writer, const RecordedSample& sample) {
-        if (!writer.write(sample.bytes.data(), sample.bytes.size())) {
-            throw std::runtime_error("DDS refused a sample on " + writer.topic());
-        }
-    };
-    for (const Step& step : rec.steps) {
-        if (pf::dds::StopSignal::requested()) break;
-        auto inputs_due = [&](const std::vector<RecordedSample>& samples, std::size_t sent,
-                              const std::optional<std::uint64_t>& count) {
-            if (sent >= samples.size()) return false;
-            return count ? sent < *count : samples[sent].stamp_ns <= step.stamp_ns;
-        };
-        while (setpoint_writer && inputs_due(rec.setpoints, setpoints_sent, step.setpoint_count)) send(*setpoint_writer, rec.setpoints[setpoints_sent++]);
-        while (pose_writer && inputs_due(rec.poses, poses_sent, step.mocap_count)) send(*pose_writer, rec.poses[poses_sent++]);
-        while (imu_next < rec.imus.size() && rec.imus[imu_next].stamp_ns < step.stamp_ns) ++imu_next;
-        if (imu_next == rec.imus.size() || rec.imus[imu_next].stamp_ns != step.stamp_ns) {
-            throw std::runtime_error(options.file.string() + ": no " + std::string(pf::dds::kImu) + " sample stamped " +
-                                     std::to_string(step.stamp_ns) + " ns for step " + std::to_string(step.step));
-        }
-        send(imu_writer, rec.imus[imu_next++]);
-        ++imus_sent;
-
-        pf::msg::LockstepClock clock;
-        clock.vehicle_id(vehicle);
-        clock.step(step.step);
-        clock.stamp_ns(step.stamp_ns);
-        clock.phase(pf::msg::PHASE_CONTROL);
-        clock.mocap_count(poses_sent);
-        clock.setpoint_count(setpoints_sent);
-        clock.imu_count(imus_sent);  // the controller waits for exactly this many IMU samples
-        clock_writer.write(clock);
-        const auto give_up = std::chrono::steady_clock::now() + step_timeout;
-        std::optional<pf::msg::ActuatorCommand> command;
-        while (!(command = inbox.wait_for(step.stamp_ns, std::chrono::milliseconds(500)))) {
-            if (pf::dds::StopSignal::requested()) return answered;
-            if (std::chrono::steady_clock::now() > give_up) {
-                throw std::runtime_error("no command from the controller for step " + std::to_string(step.step) + " (stamp " +
-                                         std::to_string(step.stamp_ns) + " ns) within " + std::to_string(options.step_timeout_s) + " s");
-            }
-            clock_writer.write(clock);  // the controller answers a repeated clock again
-        }
-        codec.append_csv_row(&*command, text);
-        text += '\n';
-        ++answered;
-        if (!options.quiet && answered % 500 == 0) {
-            std::fprintf(stderr, "\r[play] lockstep step %llu / %zu", static_cast<unsigned long long>(answered), rec.steps.size());
-        }
+    ++answered;
+    if (!options.quiet && answered % 500 == 0) {
+      std::fprintf(stderr, "\r[play] lockstep step %llu / %zu", static_cast<unsigned long long>(answered),
+                   rec.steps.size());
     }
-    if (!options.quiet) std::fprintf(stderr, "\r[play] lockstep step %llu / %zu\n", static_cast<unsigned long long>(answered), rec.steps.size());
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + options.commands_out.string());
+  }
+  if (!options.quiet)
+    std::fprintf(stderr, "\r[play] lockstep step %llu / %zu\n", static_cast<unsigned long long>(answered),
+                 rec.steps.size());
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + options.commands_out.string());
 
-    pf::msg::LockstepClock end;
-    if (rec.end_clock) {
-        end = *rec.end_clock;
-    } else {
-        end.vehicle_id(vehicle);
-        end.step(rec.steps.back().step + 1);
-        end.stamp_ns(rec.steps.back().stamp_ns);
-    }
-    end.phase(pf::msg::PHASE_END);
-    clock_writer.write(end);
-    // The controller exits on PHASE_END; its leaving is the confirmation that it got the sample.
-    const auto end_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-    while (command_reader.matched() > 0 && std::chrono::steady_clock::now() < end_deadline) {
-        if (pf::dds::StopSignal::wait_for(std::chrono::milliseconds(20))) break;
-    }
-    return answered;
+  pf::msg::LockstepClock end;
+  if (rec.end_clock) {
+    end = *rec.end_clock;
+  } else {
+    end.vehicle_id(vehicle);
+    end.step(rec.steps.back().step + 1);
+    end.stamp_ns(rec.steps.back().stamp_ns);
+  }
+  end.phase(pf::msg::PHASE_END);
+  clock_writer.write(end);
+  // The controller exits on PHASE_END; its leaving is the confirmation that it got the sample.
+  const auto end_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (command_reader.matched() > 0 && std::chrono::steady_clock::now() < end_deadline) {
+    if (pf::dds::StopSignal::wait_for(std::chrono::milliseconds(20))) break;
+  }
+  return answered;
 }
 
 }  // namespace pf::bag
