@@ -38,4 +38,17 @@ uint64_t AckLedger::published(const std::string& node) const {
   return it == answers_.end() ? 0 : it->second.published;
 }
 
+std::vector<SensorCount> AckLedger::counts(const std::vector<std::string>& sensors) const {
+  std::vector<SensorCount> out;
+  out.reserve(sensors.size());
+  for (const auto& s : sensors) {
+    auto it = answers_.find(s);
+    if (it == answers_.end())
+      out.push_back({s, "", 0});
+    else
+      out.push_back({s, it->second.topic, it->second.published});
+  }
+  return out;
+}
+
 }  // namespace pf::lockstep

@@ -1,11 +1,13 @@
 #pragma once
 // The clock master's record of its lockstep peers' answers: which step each one answered last,
-// how many samples it had published then, and when it may publish next. No DDS: the plant and
-// its tests feed it.
+// how many samples it had published then and on which topic, and when it may publish next. No DDS: the plant
+// and its tests feed it.
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "lockstep/sensor_counts.hpp"
 
 namespace pf::lockstep {
 
@@ -15,6 +17,7 @@ class AckLedger {
     uint64_t step = 0;
     uint64_t published = 0;
     uint64_t next_publish_ns = 0;
+    std::string topic;  // a sensor's: what it publishes on
   };
 
   // Keeps the newest step's answer; a re-sent older one changes nothing.
@@ -30,6 +33,8 @@ class AckLedger {
   bool answered(const std::string& node, uint64_t step) const;
   // Samples the node had published at its last answer (0 before any).
   uint64_t published(const std::string& node) const;
+  // The listed sensors' last answers, in list order (topic "" and 0 for one that never answered).
+  std::vector<SensorCount> counts(const std::vector<std::string>& sensors) const;
 
  private:
   std::map<std::string, Answer, std::less<>> answers_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
@@ -268,24 +269,27 @@ void ControllerNode::handle_control(const pf::msg::VehicleControl& c, uint64_t n
   on_mode_change(now_ns);
 }
 
-bool ControllerNode::inputs_held(uint64_t poses_due, uint64_t setpoints_due, uint64_t imu_due) const {
-  return poses_received_ >= poses_due && setpoints_received_ >= setpoints_due && imu_received_ >= imu_due;
+bool ControllerNode::inputs_held(const std::vector<lockstep::SensorCount>& sensors, uint64_t imu_due) const {
+  return poses_received_ >= lockstep::due_on(sensors, dds::kMocapPose) &&
+         setpoints_received_ >= lockstep::due_on(sensors, dds::kSetpoint) && imu_received_ >= imu_due;
 }
 
 bool ControllerNode::try_answer_control() {
   const auto& clock = *pending_control_;
   // Inputs of this step: exactly as many poses, set-points and IMU samples as the sensors and
-  // the plant reported having published; at a sensing step the sensors' acks of it say so.
-  uint64_t poses_due = clock.mocap_count(), setpoints_due = clock.setpoint_count();
+  // the plant reported having published, summed over every sensor of a topic; at a sensing step
+  // the asked sensors' acks of it say so.
+  std::vector<lockstep::SensorCount> counts = service::sensor_counts(clock);
   if (clock.phase() == pf::msg::PHASE_SENSE) {
     for (const auto& name : clock.asked()) {
       const std::string sensor = name.to_string();
       if (!sensor_acks_.answered(sensor, clock.step())) return false;
-      if (sensor == service::kMocapPeer) poses_due = sensor_acks_.published(sensor);
-      if (sensor == service::kSetpointPeer) setpoints_due = sensor_acks_.published(sensor);
+      for (auto& c : counts) {
+        if (c.name == sensor) c = sensor_acks_.counts({sensor}).front();
+      }
     }
   }
-  if (!inputs_held(poses_due, setpoints_due, clock.imu_count())) return false;
+  if (!inputs_held(counts, clock.imu_count())) return false;
   const uint64_t step = clock.step(), now = clock.stamp_ns();
   pending_control_.reset();
   answer_step(step, now);
@@ -307,17 +311,26 @@ bool ControllerNode::try_answer_quiet() {
     if (sensor_acks_.answered(sensor, imu.seq())) return false;
   }
   if (sensor_acks_.sense_due(*lockstep_sensors_, imu.stamp_ns())) return false;
-  uint64_t poses_due = 0, setpoints_due = 0;
-  for (const auto& sensor : *lockstep_sensors_) {
-    if (sensor == service::kMocapPeer) poses_due = sensor_acks_.published(sensor);
-    if (sensor == service::kSetpointPeer) setpoints_due = sensor_acks_.published(sensor);
-  }
-  if (!inputs_held(poses_due, setpoints_due, 0)) return false;
+  if (!inputs_held(sensor_acks_.counts(*lockstep_sensors_), 0)) return false;
   answer_step(imu.seq(), imu.stamp_ns());
   return true;
 }
 
 void ControllerNode::answer_step(uint64_t step, uint64_t now) {
+  // Several sources of one topic (two mocap systems, a mission and a joystick replay) arrive in
+  // an order DDS does not fix; the step's inputs are handled in one that depends on their content
+  // only. Stable: one source's samples of one stamp keep the order it published them in.
+  std::stable_sort(pending_setpoints_.begin(), pending_setpoints_.end(), [](const auto& a, const auto& b) {
+    return std::make_tuple(a.stamp_ns(), a.source().to_string(), a.priority()) <
+           std::make_tuple(b.stamp_ns(), b.source().to_string(), b.priority());
+  });
+  // A mocap system sends one pose per frame time, so poses of one stamp come from different
+  // systems and their whole content orders them.
+  std::stable_sort(pending_poses_.begin(), pending_poses_.end(), [](const auto& a, const auto& b) {
+    return std::make_tuple(a.stamp_ns(), a.frame_number(), a.tracking_valid(), a.position(), a.orientation(),
+                           a.velocity()) < std::make_tuple(b.stamp_ns(), b.frame_number(), b.tracking_valid(),
+                                                           b.position(), b.orientation(), b.velocity());
+  });
   for (const auto& s : pending_setpoints_) handle_setpoint(s, now);
   pending_setpoints_.clear();
   for (const auto& p : pending_poses_) handle_pose(p, now);
@@ -378,8 +391,8 @@ int ControllerNode::run() {
       // the deterministic schedule anyway.
       handle_control(*control, lockstep_ ? (last_command_ ? last_command_->stamp_ns() : 0) : now);
     } else if (auto* ack = std::get_if<pf::msg::LockstepAck>(&*event)) {
-      sensor_acks_.record(ack->node().to_string(),
-                          {ack->step(), ack->published_count(), ack->next_publish_ns()});
+      sensor_acks_.record(ack->node().to_string(), {ack->step(), ack->published_count(),
+                                                    ack->next_publish_ns(), ack->topic().to_string()});
     } else {
       const auto& clock = std::get<pf::msg::LockstepClock>(*event);
       if (clock.phase() == pf::msg::PHASE_END) {

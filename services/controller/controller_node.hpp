@@ -52,7 +52,8 @@ class ControllerNode {
   bool try_answer_control();
   bool try_answer_quiet();
   void answer_step(uint64_t step, uint64_t now_ns);
-  bool inputs_held(uint64_t poses_due, uint64_t setpoints_due, uint64_t imu_due) const;
+  // Whether the poses and set-points the sensors count (summed per topic) and imu_due IMU samples are here.
+  bool inputs_held(const std::vector<lockstep::SensorCount>& sensors, uint64_t imu_due) const;
 
   uint32_t vehicle_;
   ControllerNodeConfig config_;

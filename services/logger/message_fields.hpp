@@ -148,12 +148,12 @@ void visit_fields(const pf::msg::LockstepClock& m, V& v) {
   v("step", m.step());
   v("stamp_ns", m.stamp_ns());
   v("phase", m.phase());
-  v("mocap_count", m.mocap_count());
-  v("setpoint_count", m.setpoint_count());
   v("imu_count", m.imu_count());
   v("command_count", m.command_count());
   v("status_count", m.status_count());
   v("sensors", m.sensors());
+  v("sensor_topics", m.sensor_topics());
+  v("published", m.published());
   v("asked", m.asked());
   v("lookahead", m.lookahead());
 }
@@ -164,6 +164,7 @@ void visit_fields(const pf::msg::LockstepAck& m, V& v) {
   v("node", m.node());
   v("step", m.step());
   v("published_count", m.published_count());
+  v("topic", m.topic());
   v("next_publish_ns", m.next_publish_ns());
 }
 

@@ -162,8 +162,6 @@ Recorder::Recorder(RecorderOptions options)
   truth_channel_ = channel(dds::kSimTruth);
   imu_channel_ = channel(dds::kImu);
   command_channel_ = channel(dds::kCommand);
-  mocap_channel_ = channel(dds::kMocapPose);
-  setpoint_channel_ = channel(dds::kSetpoint);
   vehicle_status_channel_ = channel(dds::kVehicleStatus);
 
   participant_ = std::make_unique<dds::Participant>(options_.domain, kLoggerNodeName,
@@ -246,7 +244,7 @@ void Recorder::queue_progress(const pf::msg::LockstepClock& clock) {
     // Re-sent clocks repeat a step; steps only grow.
     if (last_queued_step_ && clock.step() <= *last_queued_step_) return;
     last_queued_step_ = clock.step();
-    unrecorded_steps_.push_back(EndRequest::of(clock));
+    unrecorded_steps_.push_back(end_request(clock));
     progress_pending_.store(true);
   }
   advance_progress();
@@ -288,7 +286,7 @@ void Recorder::on_clock(const pf::msg::LockstepClock& clock) {
         (pending_end_ && pending_end_->step == clock.step())) {
       return;
     }
-    pending_end_ = EndRequest::of(clock);
+    pending_end_ = end_request(clock);
   }
   progress_.notify_all();
 }
@@ -330,33 +328,45 @@ void Recorder::run_worker() {
   }
 }
 
-Recorder::EndRequest Recorder::EndRequest::of(const pf::msg::LockstepClock& clock) {
-  return {clock.step(),      clock.mocap_count(),   clock.setpoint_count(),
-          clock.imu_count(), clock.command_count(), clock.status_count()};
-}
-
 // IMU samples and commands are counted by the plant rather than derived from the step, because a
 // fault (a stopped IMU, a silent controller) leaves steps without them.
-std::array<Recorder::Needed, 6> Recorder::needed_for(const EndRequest& request) const {
-  return {{{truth_channel_, request.step + 1},
-           {imu_channel_, request.imu_count},
-           {command_channel_, request.command_count},
-           {mocap_channel_, request.mocap_count},
-           {setpoint_channel_, request.setpoint_count},
-           {vehicle_status_channel_, request.status_count}}};
+Recorder::EndRequest Recorder::end_request(const pf::msg::LockstepClock& clock) const {
+  EndRequest r;
+  r.step = clock.step();
+  auto need = [&r](const Channel* c, std::uint64_t want) {
+    if (c == nullptr || !c->recorded) return;
+    for (std::size_t i = 0; i < r.needed_count; ++i) {
+      if (r.needed[i].channel == c) {
+        r.needed[i].want += want;  // a second sensor of the same topic
+        return;
+      }
+    }
+    if (r.needed_count < r.needed.size()) r.needed[r.needed_count++] = {c, want};
+  };
+  need(truth_channel_, clock.step() + 1);
+  need(imu_channel_, clock.imu_count());
+  need(command_channel_, clock.command_count());
+  need(vehicle_status_channel_, clock.status_count());
+  const std::size_t sensors = std::min(clock.sensor_topics().size(), clock.published().size());
+  for (std::size_t i = 0; i < sensors; ++i) {
+    const auto& topic = clock.sensor_topics()[i];
+    if (topic.size() == 0) continue;  // not heard from yet: nothing to wait for
+    need(channel(topic.to_string()), clock.published()[i]);
+  }
+  return r;
 }
 
 bool Recorder::recorded_through(const EndRequest& request) const {
-  for (const auto& [c, want] : needed_for(request)) {
-    if (c != nullptr && c->recorded && c->vehicle_count.load() < want) return false;
+  for (std::size_t i = 0; i < request.needed_count; ++i) {
+    if (request.needed[i].channel->vehicle_count.load() < request.needed[i].want) return false;
   }
   return true;
 }
 
 std::vector<std::string> Recorder::end_shortfalls(const EndRequest& request) const {
   std::vector<std::string> missing;
-  for (const auto& [c, want] : needed_for(request)) {
-    if (c == nullptr || !c->recorded) continue;
+  for (std::size_t i = 0; i < request.needed_count; ++i) {
+    const auto& [c, want] = request.needed[i];
     const std::uint64_t have = c->vehicle_count.load();
     if (have < want) missing.push_back(c->topic + " " + std::to_string(have) + "/" + std::to_string(want));
   }

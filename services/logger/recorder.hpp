@@ -91,15 +91,21 @@ class Recorder {
 
  private:
   struct Channel;
-  struct EndRequest {
-    std::uint64_t step;
-    std::uint64_t mocap_count;
-    std::uint64_t setpoint_count;
-    std::uint64_t imu_count;
-    std::uint64_t command_count;
-    std::uint64_t status_count;
-    static EndRequest of(const pf::msg::LockstepClock& clock);
+  // A step is recorded once each of these channels (when read) holds `want` samples of
+  // options.vehicle: what the plant, the controller and the sensors had published by that
+  // step's CONTROL phase (or by the END).
+  struct Needed {
+    const Channel* channel;
+    std::uint64_t want;
   };
+  struct EndRequest {
+    std::uint64_t step = 0;
+    // The plant's four (truth, IMU, commands, statuses), then one per sensor topic read here:
+    // the sum over that topic's sensors. Fixed size: one is queued per progress clock.
+    std::array<Needed, 4 + 8> needed{};
+    std::size_t needed_count = 0;
+  };
+  EndRequest end_request(const pf::msg::LockstepClock& clock) const;
 
   template <class PubSubType>
   void subscribe(Channel& channel);
@@ -107,14 +113,6 @@ class Recorder {
   void on_clock(const pf::msg::LockstepClock& clock);
   void run_worker();
   void answer_end(const EndRequest& request);
-  // A step is recorded once each of these channels (when read) holds `want` samples of
-  // options.vehicle: what the plant and the controller had published by that step's CONTROL
-  // phase (or by the END).
-  struct Needed {
-    const Channel* channel;
-    std::uint64_t want;
-  };
-  std::array<Needed, 6> needed_for(const EndRequest& request) const;
   std::vector<std::string> end_shortfalls(const EndRequest& request) const;
   bool recorded_through(const EndRequest& request) const;
   void queue_progress(const pf::msg::LockstepClock& clock);
@@ -135,8 +133,6 @@ class Recorder {
   const Channel* truth_channel_ = nullptr;
   const Channel* imu_channel_ = nullptr;
   const Channel* command_channel_ = nullptr;
-  const Channel* mocap_channel_ = nullptr;
-  const Channel* setpoint_channel_ = nullptr;
   const Channel* vehicle_status_channel_ = nullptr;
 
   // Guards the handshake state below; also what the worker sleeps on.

@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
       "  writes: pf/mocap/pose (MocapPose), pf/lockstep/ack (lockstep), pf/health",
       "pf-mocap"};
   pf::dds::add_common_options(app, common);
-  std::string clock, profile, noise, fault;
+  std::string clock, profile, noise, fault, lockstep_node;
   std::optional<double> rate;
   std::optional<uint64_t> seed;
   app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--noise", noise, "Measurement noise: none | ideal | paper")
       ->check(CLI::IsMember({"none", "ideal", "paper"}));
   app.add_option("--seed", seed, "Noise seed");
+  app.add_option("--lockstep-node", lockstep_node,
+                 "Lockstep: this source's ack name (default mocap) and health name pf-<name>; a second\n"
+                 "simulated mocap needs its own, listed in the plant's --sensors");
   app.add_option(
       "--fault", fault,
       "Lockstep fault injection (sim backend) from simulated time SECONDS: stop@S (no more poses), "
@@ -52,13 +55,19 @@ int main(int argc, char** argv) {
     if (seed) config.sim.seed = *seed;
     if (rate) config.rate_hz = *rate;
     if (!fault.empty()) config.fault = fault;
+    if (!lockstep_node.empty()) {
+      if (const std::string why = pf::service::lockstep_node_problem(lockstep_node); !why.empty())
+        throw std::runtime_error("--lockstep-node: " + why);
+      config.lockstep_node = lockstep_node;
+    }
+    const std::string health_name = "pf-" + config.lockstep_node;
     const double hz =
         config.rate_hz > 0 ? config.rate_hz : pf::control::load_profile(config.profile).position_rate_hz;
     const auto period = pf::sim::LoopTiming::from_rates(hz, hz).attitude_period_ns;
 
     pf::dds::Participant participant(common.domain, "pf-mocap",
                                      pf::service::participant_profile(config.clock));
-    pf::dds::HealthPublisher health(participant, common.vehicle, "pf-mocap");
+    pf::dds::HealthPublisher health(participant, common.vehicle, health_name);
     pf::mocap::DdsPoseSink sink(participant, pf::service::qos_set(config.clock));
     auto backend = pf::mocap::make_backend(config, participant, health, common.vehicle, period);
     pf::service::CloseParticipantFirst close_first(participant);

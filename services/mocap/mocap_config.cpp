@@ -18,7 +18,7 @@ MocapConfig read(const config::Node& root) {
   MocapConfig c;
   root.require_keys_within({"type", "backend", "clock", "profile", "rate_hz", "sim", "bodies", "axes",
                             "velocity_cutoff_hz", "stale_after_s", "reconnect_period_s", "mock", "natnet",
-                            "vrpn", "replay"});
+                            "vrpn", "replay", "lockstep_node"});
   if (root.has("type") && root.has("backend"))
     root.fail_key("backend", "give 'type' or its old name 'backend', not both");
   const char* type_key = root.has("backend") ? "backend" : "type";
@@ -27,6 +27,9 @@ MocapConfig read(const config::Node& root) {
   root.read_choice("clock", clock, {"lockstep", "realtime"});
   c.clock = service::parse_clock_mode(clock);
   root.read("profile", c.profile);
+  root.read("lockstep_node", c.lockstep_node);
+  if (const std::string why = service::lockstep_node_problem(c.lockstep_node); !why.empty())
+    root.fail_key("lockstep_node", why);
   root.read("rate_hz", c.rate_hz, {0.0, 1e5});
   if (root.has("sim")) {
     const auto s = root.child("sim");

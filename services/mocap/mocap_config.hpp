@@ -46,6 +46,10 @@ struct MocapConfig {
   std::string profile = "lab";  // the mocap rate defaults to this profile's position-loop rate
   double rate_hz = 0.0;         // 0: the profile's position rate
   SimBackendConfig sim;
+  // This source's name in the lockstep protocol (its acks; the plant's lockstep.sensors lists it)
+  // and in its health ("pf-<name>", which the plant's wait list names): a second simulated mocap
+  // is a second name, e.g. mocap2.
+  std::string lockstep_node = "mocap";
   std::string fault;  // --fault stop|freeze|untracked@SECONDS (lockstep tests; sim backend)
   // Systems other than sim:
   std::vector<mocap_source::BodyBinding> bodies;  // empty: one body named "vehicle<ID>" for --vehicle

@@ -43,8 +43,8 @@ void SimBackend::ack(uint64_t step, uint64_t stamp_ns, uint64_t published) {
   // A pose goes out when the truth of a frame time arrives latency_s later (on_truth): the next
   // one, whatever dropouts and faults make of it, no earlier than the next such arrival.
   const uint64_t latency_ns = static_cast<uint64_t>(std::llround(config_.sim.latency_s * 1e9));
-  service::send_ack(ack_writer_, vehicle_, service::kMocapPeer, step, published,
-                    lockstep::next_on_grid(stamp_ns, period_ns_, latency_ns));
+  service::send_ack(ack_writer_, vehicle_, config_.lockstep_node, step, published,
+                    lockstep::next_on_grid(stamp_ns, period_ns_, latency_ns), dds::kMocapPose);
 }
 
 void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
@@ -109,7 +109,7 @@ int SimBackend::run(PoseSink& sink) {
         spdlog::info("lockstep run ended at step {}: {} poses published", clock.step(), sink.published());
         return 0;
       }
-      if (clock.phase() != pf::msg::PHASE_SENSE || !service::asked(clock, service::kMocapPeer)) continue;
+      if (clock.phase() != pf::msg::PHASE_SENSE || !service::asked(clock, config_.lockstep_node)) continue;
       if (clock.step() == acked_step) {
         ack(acked_step, acked_stamp, sink.published());  // the plant re-sent: answer again
         continue;

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       "In realtime mode it steps on the wall clock and never waits; arm it with pf-vehicle-ctl arm.",
       "pf-plant"};
   pf::dds::add_common_options(app, common);
-  std::string clock, profile, noise, wait_for, end_ack_from, fault, lookahead;
+  std::string clock, profile, noise, wait_for, end_ack_from, fault, lookahead, sensors;
   std::optional<double> duration, attitude_rate;
   std::optional<uint64_t> seed;
   app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
@@ -36,6 +36,10 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Noise seed");
   app.add_option("--duration", duration, "Simulated duration [s]; realtime: 0 = until stopped");
   app.add_option("--wait-for", wait_for, "Lockstep: comma-separated nodes that must be READY before t = 0");
+  app.add_option(
+      "--sensors", sensors,
+      "Lockstep: comma-separated ack names of the sensors the clock asks (default mocap,setpoint;\n"
+      "a second mocap or set-point source is one more name, e.g. mocap,mocap2,setpoint)");
   app.add_option("--end-ack-from", end_ack_from,
                  "Lockstep: comma-separated nodes that must confirm the end (e.g. logger); the run also "
                  "stays within lockstep.recorder_window_steps of their progress acks");
@@ -65,6 +69,11 @@ int main(int argc, char** argv) {
     };
     if (!wait_for.empty()) config.wait_for = split(wait_for);
     if (!end_ack_from.empty()) config.end_ack_from = split(end_ack_from);
+    if (!sensors.empty()) {
+      config.lockstep_sensors = split(sensors);
+      if (const std::string why = pf::plant::sensor_names_problem(config.lockstep_sensors); !why.empty())
+        throw std::runtime_error("--sensors: " + why);
+    }
     const auto rates = pf::control::load_profile(config.profile);
     const double att = attitude_rate.value_or(config.attitude_rate_hz > 0 ? config.attitude_rate_hz
                                                                           : rates.attitude_rate_hz);

@@ -19,6 +19,19 @@ std::vector<std::string> read_names(const config::Node& n, const std::string& ke
 
 }  // namespace
 
+std::string sensor_names_problem(const std::vector<std::string>& names) {
+  // The clock names the asked sensors in bounded IDL sequences.
+  if (names.size() > 8) return "at most 8 sensors, not " + std::to_string(names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (std::string why = service::lockstep_node_problem(names[i]); !why.empty()) return why;
+    for (std::size_t j = 0; j < i; ++j) {
+      // Two sensors acking under one name would be counted as one.
+      if (names[j] == names[i]) return "sensor '" + names[i] + "' is listed twice";
+    }
+  }
+  return "";
+}
+
 PlantConfig load_plant_config(const std::string& path) {
   PlantConfig c;
   if (path.empty()) return c;
@@ -89,12 +102,8 @@ PlantConfig load_plant_config(const std::string& path) {
     l.read("arm_at_start", c.arm_at_start);
     l.read("lookahead", c.lookahead);
     c.lockstep_sensors = read_names(l, "sensors", c.lockstep_sensors);
-    // The clock names the asked sensors in a bounded IDL sequence.
-    if (c.lockstep_sensors.size() > 8) l.child("sensors").fail("at most 8 sensors");
-    for (const auto& name : c.lockstep_sensors) {
-      if (name.empty() || name.size() > 64)
-        l.child("sensors").fail("a sensor name has 1 to 64 characters: '" + name + "'");
-    }
+    if (const std::string why = sensor_names_problem(c.lockstep_sensors); !why.empty())
+      l.child("sensors").fail(why);
     c.wait_for = read_names(l, "wait_for", c.wait_for);
     c.end_ack_from = read_names(l, "end_ack_from", c.end_ack_from);
     l.read("recorder_window_steps", c.recorder_window_steps);

@@ -47,5 +47,7 @@ struct PlantConfig {
 
 // Defaults, overlaid by the YAML file if given. Refuses unknown keys with file and key path.
 PlantConfig load_plant_config(const std::string& path);
+// Why a lockstep sensor list cannot be used ("" when it can): the names are the sensors' ack names.
+std::string sensor_names_problem(const std::vector<std::string>& names);
 
 }  // namespace pf::plant

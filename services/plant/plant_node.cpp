@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "support/clock_qos.hpp"
+#include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
 #include "support/vehicle_status_message.hpp"
 
@@ -81,12 +82,13 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
         if (a.vehicle_id() != common_.vehicle) return;
         {
           std::lock_guard lock(mutex_);
-          acks_.record(a.node().to_string(), {a.step(), a.published_count(), a.next_publish_ns()});
+          acks_.record(a.node().to_string(),
+                       {a.step(), a.published_count(), a.next_publish_ns(), a.topic().to_string()});
         }
         cv_.notify_all();
       });
   clock_msg_.vehicle_id(common.vehicle);
-  for (const auto& sensor : config.lockstep_sensors) clock_msg_.sensors().emplace_back(sensor);
+  service::set_sensor_counts(clock_msg_, acks_.counts(config.lockstep_sensors));
   clock_msg_.lookahead(config.lookahead);
 }
 
@@ -182,8 +184,7 @@ void PlantNode::publish_clock(uint64_t step, uint8_t phase, const std::vector<st
   clock_msg_.status_count(statuses_published_);
   {
     std::lock_guard lock(mutex_);
-    clock_msg_.mocap_count(acks_.published(service::kMocapPeer));
-    clock_msg_.setpoint_count(acks_.published(service::kSetpointPeer));
+    service::set_sensor_counts(clock_msg_, acks_.counts(config_.lockstep_sensors));
   }
   clock_writer_.write(clock_msg_);
 }

@@ -21,7 +21,8 @@ FileConfig load(const std::string& path) {
   FileConfig c;
   if (path.empty()) return c;
   const auto root = pf::config::Node::load_file(path);
-  root.require_keys_within({"source", "mission", "clock", "republish_period_s", "rate_hz", "priority"});
+  root.require_keys_within(
+      {"source", "mission", "clock", "republish_period_s", "rate_hz", "priority", "lockstep_node"});
   root.read_choice("source", c.source, {"mission"});
   root.read("mission", c.mission);
   std::string clock = pf::service::to_string(c.node.clock);
@@ -30,6 +31,9 @@ FileConfig load(const std::string& path) {
   root.read("republish_period_s", c.node.republish_period_s, {0.0, 3600.0});
   root.read("rate_hz", c.node.rate_hz, {0.1, 1000.0});
   root.read("priority", c.node.priority, {1, 255});
+  root.read("lockstep_node", c.node.lockstep_node);
+  if (const std::string why = pf::service::lockstep_node_problem(c.node.lockstep_node); !why.empty())
+    root.fail_key("lockstep_node", why);
   return c;
 }
 
@@ -47,9 +51,11 @@ int main(int argc, char** argv) {
       "file, the key and the reason.",
       "pf-setpoint"};
   pf::dds::add_common_options(app, common);
-  std::string clock, mission, fault;
+  std::string clock, mission, fault, lockstep_node;
   app.add_option("--clock", clock, "lockstep | realtime (overrides the config)");
   app.add_option("--mission", mission, "Mission: square or a YAML file");
+  app.add_option("--lockstep-node", lockstep_node,
+                 "Lockstep: this source's ack name (default setpoint) and health name pf-<name>");
   app.add_option("--fault", fault, "Lockstep fault injection: stop@SECONDS (no set-point from then on)");
   CLI11_PARSE(app, argc, argv);
 
@@ -59,11 +65,16 @@ int main(int argc, char** argv) {
     if (!clock.empty()) config.node.clock = pf::service::parse_clock_mode(clock);
     if (!mission.empty()) config.mission = mission;
     config.node.fault = fault;
+    if (!lockstep_node.empty()) {
+      if (const std::string why = pf::service::lockstep_node_problem(lockstep_node); !why.empty())
+        throw std::runtime_error("--lockstep-node: " + why);
+      config.node.lockstep_node = lockstep_node;
+    }
     // Parse the mission before touching DDS: a bad file is refused before anything flies.
     pf::setpoint::MissionSource source(pf::mission::load_mission(config.mission));
     pf::dds::Participant participant(common.domain, "pf-setpoint",
                                      pf::service::participant_profile(config.node.clock));
-    pf::dds::HealthPublisher health(participant, common.vehicle, "pf-setpoint");
+    pf::dds::HealthPublisher health(participant, common.vehicle, "pf-" + config.node.lockstep_node);
     pf::setpoint::SetpointNode node(participant, common.vehicle, source, config.node);
     pf::service::CloseParticipantFirst close_first(participant);
     spdlog::info("mission {}, clock {}", config.mission, pf::service::to_string(config.node.clock));

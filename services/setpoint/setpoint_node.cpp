@@ -65,7 +65,7 @@ int SetpointNode::run_lockstep() {
       spdlog::info("lockstep run ended at step {}: {} set-points published", clock->step(), published_);
       return 0;
     }
-    if (clock->phase() != pf::msg::PHASE_SENSE || !service::asked(*clock, service::kSetpointPeer)) continue;
+    if (clock->phase() != pf::msg::PHASE_SENSE || !service::asked(*clock, config_.lockstep_node)) continue;
     if (clock->step() != acked_step) {
       const uint64_t now = clock->stamp_ns();
       if (auto changed = source_.poll(now)) {
@@ -82,7 +82,8 @@ int SetpointNode::run_lockstep() {
       next_publish_ns =
           lockstep::earliest(source_.next_change_after(now).value_or(lockstep::kNever), republish);
     }
-    service::send_ack(ack_writer_, vehicle_, service::kSetpointPeer, acked_step, published_, next_publish_ns);
+    service::send_ack(ack_writer_, vehicle_, config_.lockstep_node, acked_step, published_, next_publish_ns,
+                      dds::kSetpoint);
   }
   return 0;
 }

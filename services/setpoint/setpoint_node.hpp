@@ -14,10 +14,11 @@ struct SetpointNodeConfig {
   // Re-send the current set-point this often (simulated time in lockstep), so the controller can
   // tell a silent publisher from a mission that holds still.
   double republish_period_s = 1.0;
-  double rate_hz = 50.0;                // realtime: how often the source is polled
-  std::string fault;                    // --fault stop@SECONDS (lockstep tests): no set-point from then on
-  std::string source_name = "mission";  // the Setpoint's source key
-  int priority = 100;                   // pf::msg::SETPOINT_PRIORITY_MISSION; a joystick claims 200
+  double rate_hz = 50.0;                   // realtime: how often the source is polled
+  std::string fault;                       // --fault stop@SECONDS (lockstep tests): no set-point from then on
+  std::string source_name = "mission";     // the Setpoint's source key
+  int priority = 100;                      // pf::msg::SETPOINT_PRIORITY_MISSION; a joystick claims 200
+  std::string lockstep_node = "setpoint";  // its ack name, listed in the plant's lockstep sensors
 };
 
 class SetpointNode {

@@ -12,4 +12,9 @@ ClockMode parse_clock_mode(const std::string& text) {
 
 const char* to_string(ClockMode mode) { return mode == ClockMode::Lockstep ? "lockstep" : "realtime"; }
 
+std::string lockstep_node_problem(const std::string& name) {
+  if (name.empty() || name.size() > 64) return "a lockstep node name has 1 to 64 characters: '" + name + "'";
+  return "";
+}
+
 }  // namespace pf::service

@@ -11,9 +11,11 @@ enum class ClockMode { Lockstep, Realtime };
 ClockMode parse_clock_mode(const std::string& text);  // throws std::invalid_argument
 const char* to_string(ClockMode mode);
 
-// Lockstep peer names, as they appear in LockstepAck.node and in the plant's wait list.
-inline constexpr const char* kMocapPeer = "mocap";
-inline constexpr const char* kSetpointPeer = "setpoint";
+// Why NAME cannot be a lockstep node name ("" when it can): 1 to 64 characters, the IDL's bound.
+std::string lockstep_node_problem(const std::string& name);
+
+// Lockstep peer names, as they appear in LockstepAck.node. The sensors' are configurable
+// (lockstep_node; "mocap" and "setpoint" by default) and listed in the plant's lockstep.sensors.
 // The controller acks a CONTROL phase it has no command for (its IMU input is gone).
 inline constexpr const char* kControllerPeer = "controller";
 

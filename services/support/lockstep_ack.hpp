@@ -1,26 +1,58 @@
 #pragma once
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "dds/app.hpp"
+#include "lockstep/sensor_counts.hpp"
 
 namespace pf::service {
 
-// A lockstep peer's answer to the plant: "step done, I have published this many samples, and
-// publish nothing before next_publish_ns" (a sensor's lookahead; the controller and recorder
-// publish no sensor samples and leave it at LOOKAHEAD_ANY_STEP).
-inline void send_ack(dds::Writer<pf::msg::LockstepAck>& writer, uint32_t vehicle, const char* node,
+// A lockstep peer's answer to the plant: "step done, I have published this many samples on
+// `topic`, and publish nothing before next_publish_ns" (a sensor's lookahead; the controller and
+// recorder publish no sensor samples, name no topic and leave it at LOOKAHEAD_ANY_STEP).
+inline void send_ack(dds::Writer<pf::msg::LockstepAck>& writer, uint32_t vehicle, const std::string& node,
                      uint64_t step, uint64_t published,
-                     uint64_t next_publish_ns = pf::msg::LOOKAHEAD_ANY_STEP) {
+                     uint64_t next_publish_ns = pf::msg::LOOKAHEAD_ANY_STEP, const char* topic = "") {
   pf::msg::LockstepAck a;
   a.vehicle_id(vehicle);
   a.node(node);
   a.step(step);
   a.published_count(published);
   a.next_publish_ns(next_publish_ns);
+  a.topic(topic);
   writer.write(a);
+}
+
+// The clock's per-sensor counts (sensors, sensor_topics, published), as the lockstep library
+// takes them. Entries beyond the shortest of the three lists are not counts of anything.
+inline std::vector<lockstep::SensorCount> sensor_counts(const pf::msg::LockstepClock& clock) {
+  const std::size_t n =
+      std::min({clock.sensors().size(), clock.sensor_topics().size(), clock.published().size()});
+  std::vector<lockstep::SensorCount> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out.push_back(
+        {clock.sensors()[i].to_string(), clock.sensor_topics()[i].to_string(), clock.published()[i]});
+  return out;
+}
+
+// Writes the counts into the clock; the plant's sensor list holds at most 8, as the IDL does.
+inline void set_sensor_counts(pf::msg::LockstepClock& clock,
+                              const std::vector<lockstep::SensorCount>& counts) {
+  clock.sensors().resize(counts.size());
+  clock.sensor_topics().resize(counts.size());
+  clock.published().resize(counts.size());
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    clock.sensors()[i] = counts[i].name;
+    clock.sensor_topics()[i] = counts[i].topic;
+    clock.published()[i] = counts[i].published;
+  }
 }
 
 // Whether a sensing clock asks this sensor (the plant asks only those whose lookahead allows a
 // sample at the step).
-inline bool asked(const pf::msg::LockstepClock& clock, const char* node) {
+inline bool asked(const pf::msg::LockstepClock& clock, const std::string& node) {
   for (const auto& name : clock.asked()) {
     if (name.to_string() == node) return true;
   }

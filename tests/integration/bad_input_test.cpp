@@ -146,3 +146,24 @@ TEST(BadInput, NanSetpointAtRunTimeIsDroppedCountedAndTheLastValidOneKept) {
   EXPECT_NE(text.find("dropped invalid set-point seq 1"), std::string::npos) << text;
   EXPECT_NE(text.find("dropped invalid set-point seq 2"), std::string::npos) << text;
 }
+
+TEST(BadInput, ALockstepSensorListThatCannotWorkIsRefusedAtStart) {
+  const auto dir = fresh_dir("bad-sensors");
+  const auto refusal = [&](const std::string& args, const std::string& label) {
+    const auto r = run(quote(bin("pf-plant")) + " --domain 131 --clock lockstep " + args,
+                       (dir / (label + ".err")).string());
+    EXPECT_NE(r.exit_code, 0) << label;
+    return read_file(dir / (label + ".err"));
+  };
+  // Two sensors acking under one name would be counted as one: the run could not be exact.
+  std::string e = refusal("--sensors mocap,setpoint,mocap", "twice");
+  EXPECT_NE(e.find("--sensors: sensor 'mocap' is listed twice"), std::string::npos) << e;
+  e = refusal("--sensors a,b,c,d,e,f,g,h,i", "nine");
+  EXPECT_NE(e.find("--sensors: at most 8 sensors, not 9"), std::string::npos) << e;
+  e = run(quote(bin("pf-mocap")) + " --domain 131 --lockstep-node " + quote(std::string(65, 'm')),
+          (dir / "mocap.err").string())
+                  .exit_code == 0
+          ? "(accepted)"
+          : read_file(dir / "mocap.err");
+  EXPECT_NE(e.find("--lockstep-node: a lockstep node name has 1 to 64 characters"), std::string::npos) << e;
+}

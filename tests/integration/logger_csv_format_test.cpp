@@ -53,10 +53,10 @@ TEST(CsvFormat, HeadersFollowIdlOrderAndAxisNaming) {
   EXPECT_EQ(join(csv_columns<pf::msg::JoystickRaw>()), "vehicle_id,stamp_ns,device,axes,buttons,connected");
   EXPECT_EQ(join(csv_columns<pf::msg::NodeHealth>()), "vehicle_id,node,stamp_ns,state,pid,detail");
   EXPECT_EQ(join(csv_columns<pf::msg::LockstepClock>()),
-            "vehicle_id,step,stamp_ns,phase,mocap_count,setpoint_count,imu_count,command_count,status_count,"
-            "sensors,asked,lookahead");
+            "vehicle_id,step,stamp_ns,phase,imu_count,command_count,status_count,sensors,sensor_topics,"
+            "published,asked,lookahead");
   EXPECT_EQ(join(csv_columns<pf::msg::LockstepAck>()),
-            "vehicle_id,node,step,published_count,next_publish_ns");
+            "vehicle_id,node,step,published_count,topic,next_publish_ns");
 }
 
 TEST(CsvFormat, RowHasOneValuePerHeaderColumn) {

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -67,6 +68,11 @@ class AckInbox {
     const auto acks = wait_for_logger_acks(1);
     if (acks.empty()) return std::nullopt;
     return acks.front();
+  }
+  std::size_t logger_acks_now() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return static_cast<std::size_t>(
+        std::count_if(acks_.begin(), acks_.end(), [](const auto& a) { return a.node() == kLoggerAckNode; }));
   }
   // The acks from node "logger" once there are at least n (fewer after kGuard).
   std::vector<pf::msg::LockstepAck> wait_for_logger_acks(std::size_t n) {
@@ -209,8 +215,9 @@ pf::msg::LockstepClock make_end(std::uint32_t vehicle, std::uint64_t step, std::
   m.step(step);
   m.stamp_ns(step * 2'000'000u);
   m.phase(pf::msg::PHASE_END);
-  m.mocap_count(mocap);
-  m.setpoint_count(setpoint);
+  m.sensors({"mocap", "setpoint"});
+  m.sensor_topics({dds::kMocapPose, dds::kSetpoint});
+  m.published({mocap, setpoint});
   // What an unfaulted plant counts at this step: an IMU sample per step, a command per earlier step.
   m.imu_count(step + 1);
   m.command_count(step);
@@ -237,6 +244,11 @@ class RowChecker {
     } else if constexpr (requires { value.front().c_str(); }) {
       std::string joined;  // a sequence of strings: one column, ';' between
       for (const auto& item : value) joined += (joined.empty() ? "" : ";") + std::string(item.c_str());
+      EXPECT_EQ(fields_[at_++], joined) << name;
+    } else if constexpr (requires { typename T::value_type; } && std::is_integral_v<typename T::value_type>) {
+      std::string joined;  // a sequence of integers: one column, ';' between
+      for (const auto item : value)
+        joined += (joined.empty() ? "" : ";") + std::to_string(static_cast<unsigned long long>(item));
       EXPECT_EQ(fields_[at_++], joined) << name;
     } else {
       for (double v : value) {
@@ -449,6 +461,44 @@ TEST(Recorder, EndBeforeItsSamplesWaitsForThem) {
   expect_csv(dir.path() / "pf_vehicle_command.csv", command);
   expect_csv(dir.path() / "pf_mocap_pose.csv", pose);
   expect_csv(dir.path() / "pf_setpoint.csv", setpoint);
+}
+
+// A second mocap (or any sensor) is one more entry of the clock's lists: the END waits for the
+// sum of the counts of every sensor of a topic.
+TEST(Recorder, EndWaitsForEverySensorOfATopic) {
+  TempDir dir("two_mocaps");
+  Recorder recorder(test_options(159, dir.path()));
+  Publisher pub(159);
+  pub.wait_for_logger();
+
+  constexpr int kSteps = 3;
+  pf::msg::LockstepClock end = make_end(1, kSteps, 0, 0);
+  end.sensors({"mocap", "setpoint", "mocap2", "joystick-replay"});
+  end.sensor_topics({dds::kMocapPose, dds::kSetpoint, dds::kMocapPose, ""});  // the last never acked
+  end.published({2, 0, 3, 0});
+  ASSERT_TRUE(pub.clock.write(end));
+  std::vector<pf::msg::SimTruth> truth;
+  std::vector<pf::msg::ImuState> imu;
+  std::vector<pf::msg::ActuatorCommand> command;
+  for (int k = 0; k <= kSteps; ++k) truth.push_back(make_truth(1, k));
+  for (int k = 0; k <= kSteps; ++k) imu.push_back(make_imu(1, k));
+  for (int k = 0; k < kSteps; ++k) command.push_back(make_command(1, k));
+  std::vector<pf::msg::MocapPose> pose;
+  for (int k = 0; k < 5; ++k) pose.push_back(make_pose(1, k));
+  publish_all(pub.truth, truth);
+  publish_all(pub.imu, imu);
+  publish_all(pub.command, command);
+  // The first source's two frames alone do not complete the step...
+  publish_all(pub.pose, std::vector<pf::msg::MocapPose>(pose.begin(), pose.begin() + 2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  EXPECT_EQ(pub.inbox.logger_acks_now(), 0u) << "END acked with 2 of the 5 poses the two sources count";
+  // ...the second source's three do.
+  publish_all(pub.pose, std::vector<pf::msg::MocapPose>(pose.begin() + 2, pose.end()));
+  const auto ack = pub.inbox.wait_for_logger_ack();
+  ASSERT_TRUE(ack.has_value());
+  EXPECT_EQ(ack->step(), static_cast<std::uint64_t>(kSteps));
+  EXPECT_EQ(ack->published_count(), 4u + 4u + 3u + 5u + 1u);
+  expect_csv(dir.path() / "pf_mocap_pose.csv", pose);
 }
 
 // The plant's recorder window relies on this: an ack for step s means every sample the plant

@@ -60,6 +60,14 @@ TEST(MocapConfig, BadInputIsRefusedWithFileAndKey) {
   EXPECT_NE(m.find("name"), std::string::npos) << m;
   m = refusal("natnet: {sever: 10.0.0.1}\n");
   EXPECT_NE(m.find("sever"), std::string::npos) << m;
+  m = refusal("lockstep_node: ''\n");
+  EXPECT_NE(m.find("lockstep_node"), std::string::npos) << m;
+  EXPECT_NE(m.find("1 to 64 characters"), std::string::npos) << m;
+}
+
+TEST(MocapConfig, ASecondSimulatedMocapNamesItsLockstepNode) {
+  EXPECT_EQ(parse_mocap_config("type: sim\n", "mocap.yaml").lockstep_node, "mocap");
+  EXPECT_EQ(parse_mocap_config("lockstep_node: mocap2\n", "mocap.yaml").lockstep_node, "mocap2");
 }
 
 TEST(SourceFactory, MockIsAlwaysBuiltAndSimIsNotASource) {

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -181,7 +182,20 @@ TEST(Recording, NothingLostAt1kHz) {
                                     clock.header.begin());
   };
   ASSERT_EQ(clock.rows.back()[column("phase")], "2") << "last clock sample is not END";
-  const std::uint64_t run_poses = std::stoull(clock.rows.back()[column("mocap_count")]);
+  // The END's count of poses: the sum over its sensors that publish pf/mocap/pose.
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream in(text);
+    for (std::string item; std::getline(in, item, ';');) out.push_back(item);
+    return out;
+  };
+  const auto topics = split(clock.rows.back()[column("sensor_topics")]);
+  const auto counts = split(clock.rows.back()[column("published")]);
+  ASSERT_EQ(topics.size(), counts.size());
+  std::uint64_t run_poses = 0;
+  for (std::size_t i = 0; i < topics.size(); ++i)
+    if (topics[i] == "pf/mocap/pose") run_poses += std::stoull(counts[i]);
+  ASSERT_GT(run_poses, 0u) << "the END clock counts no poses";
   for (const auto& [topic, n] : published) {
     if (topic == "pf/mocap/pose") {
       EXPECT_GE(recorded(topic), run_poses) << topic;

@@ -35,6 +35,13 @@ class Row {
   std::array<double, 3> vec3(const std::string& name) const {
     return {real(name + "_x"), real(name + "_y"), real(name + "_z")};
   }
+  // A sequence column: values joined by ';'.
+  std::vector<std::string> list(const std::string& name) const {
+    std::vector<std::string> out;
+    std::stringstream in(cell(name));
+    for (std::string item; std::getline(in, item, ';');) out.push_back(item);
+    return out;
+  }
   std::array<double, 4> quat(const std::string& name) const {
     return {real(name + "_w"), real(name + "_x"), real(name + "_y"), real(name + "_z")};
   }
@@ -110,15 +117,17 @@ void mcap_from_logger_csv(const std::filesystem::path& dir, const std::filesyste
                                            m.omega_body(r.vec3("omega_body"));
                                            m.accel_body(r.vec3("accel_body"));
                                          });
-  add_topic<pf::msg::LockstepClockPubSubType>(writer, dir / "pf_lockstep_clock.csv", pf::dds::kLockstepClock,
-                                              [](const Row& r, auto& m) {
-                                                m.vehicle_id(r.whole("vehicle_id"));
-                                                m.step(r.whole("step"));
-                                                m.stamp_ns(r.whole("stamp_ns"));
-                                                m.phase(static_cast<std::uint8_t>(r.whole("phase")));
-                                                m.mocap_count(r.whole("mocap_count"));
-                                                m.setpoint_count(r.whole("setpoint_count"));
-                                              });
+  add_topic<pf::msg::LockstepClockPubSubType>(
+      writer, dir / "pf_lockstep_clock.csv", pf::dds::kLockstepClock, [](const Row& r, auto& m) {
+        m.vehicle_id(r.whole("vehicle_id"));
+        m.step(r.whole("step"));
+        m.stamp_ns(r.whole("stamp_ns"));
+        m.phase(static_cast<std::uint8_t>(r.whole("phase")));
+        for (const auto& name : r.list("sensors")) m.sensors().emplace_back(name);
+        for (const auto& topic : r.list("sensor_topics")) m.sensor_topics().emplace_back(topic);
+        for (const auto& n : r.list("published"))
+          m.published().push_back(std::strtoull(n.c_str(), nullptr, 10));
+      });
   writer.close();
 }
 

@@ -2,6 +2,7 @@
 
 #include "lockstep/ack_ledger.hpp"
 #include "lockstep/lookahead.hpp"
+#include "lockstep/sensor_counts.hpp"
 
 namespace pf::lockstep {
 namespace {
@@ -60,6 +61,32 @@ TEST(AckLedger, SilentListsWhoHasNotAnsweredTheStep) {
   ledger.record("controller", {2, 0, 0});
   EXPECT_EQ(ledger.silent({"mocap", "controller", "logger"}, 3), "controller, logger");
   EXPECT_EQ(ledger.silent({"mocap"}, 3), "");
+}
+
+TEST(SensorCounts, InputsDueOnATopicAreTheSumOverItsSensors) {
+  // Two mocap systems and a mission: the controller's pose gate waits for both systems' frames.
+  const std::vector<SensorCount> sensors = {
+      {"mocap", "pf/mocap/pose", 7}, {"setpoint", "pf/setpoint", 2}, {"mocap2", "pf/mocap/pose", 3}};
+  EXPECT_EQ(due_on(sensors, "pf/mocap/pose"), 10u);
+  EXPECT_EQ(due_on(sensors, "pf/setpoint"), 2u);
+  EXPECT_EQ(due_on(sensors, "pf/joystick"), 0u);
+  EXPECT_EQ(topics_of(sensors), (std::vector<std::string>{"pf/mocap/pose", "pf/setpoint"}));
+}
+
+TEST(SensorCounts, ASensorThatNeverAnsweredCountsNothingOnAnyTopic) {
+  AckLedger ledger;
+  ledger.record("mocap", {4, 5, 10 * kMs, "pf/mocap/pose"});
+  ledger.record("mocap", {3, 9, 10 * kMs, "wrong"});  // older: ignored, topic included
+  const auto counts = ledger.counts({"mocap", "joystick-replay"});
+  ASSERT_EQ(counts.size(), 2u);
+  EXPECT_EQ(counts[0].name, "mocap");
+  EXPECT_EQ(counts[0].topic, "pf/mocap/pose");
+  EXPECT_EQ(counts[0].published, 5u);
+  EXPECT_EQ(counts[1].name, "joystick-replay");
+  EXPECT_EQ(counts[1].topic, "");
+  EXPECT_EQ(counts[1].published, 0u);
+  EXPECT_EQ(due_on(counts, ""), 0u);
+  EXPECT_EQ(topics_of(counts), (std::vector<std::string>{"pf/mocap/pose"}));
 }
 
 }  // namespace

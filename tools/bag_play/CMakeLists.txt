@@ -7,7 +7,7 @@ add_library(pf_bag_play STATIC
 target_include_directories(pf_bag_play PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(pf_bag_play
   PUBLIC pf_dds_raw pf_mcap pf_app CLI11::CLI11
-  PRIVATE pf_logger_core spdlog::spdlog pf_warnings)
+  PRIVATE pf_logger_core pf_service_support spdlog::spdlog pf_warnings)
 
 add_executable(pf-bag-play main.cpp)
 target_link_libraries(pf-bag-play PRIVATE pf_bag_play pf_warnings)

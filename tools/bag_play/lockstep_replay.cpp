@@ -26,6 +26,7 @@
 #include "logger/topic_codec.hpp"
 #include "mcap/reader.hpp"
 #include "passiflightPubSubTypes.h"
+#include "support/lockstep_ack.hpp"
 
 namespace pf::bag {
 
@@ -39,9 +40,15 @@ struct RecordedSample {
 struct Step {
   std::uint64_t step = 0;
   std::uint64_t stamp_ns = 0;
-  // From the recorded clocks (see load); when absent, inputs stamped <= stamp_ns are due.
-  std::optional<std::uint64_t> mocap_count;
+  // From the recorded clocks (see load), summed over the sensors of each topic; when absent,
+  // inputs stamped <= stamp_ns are due.
+  std::optional<std::uint64_t> pose_count;
   std::optional<std::uint64_t> setpoint_count;
+  void count_from(const pf::msg::LockstepClock& clock) {
+    const auto sensors = pf::service::sensor_counts(clock);
+    pose_count = pf::lockstep::due_on(sensors, pf::dds::kMocapPose);
+    setpoint_count = pf::lockstep::due_on(sensors, pf::dds::kSetpoint);
+  }
 };
 
 template <class PubSubType>
@@ -117,13 +124,11 @@ Recording load(const std::filesystem::path& file) {
     Step step{rec.steps.size(), imu.stamp_ns, {}, {}};
     if (auto it = control_by_stamp.find(imu.stamp_ns); it != control_by_stamp.end()) {
       step.step = it->second->step();
-      step.mocap_count = it->second->mocap_count();
-      step.setpoint_count = it->second->setpoint_count();
+      step.count_from(*it->second);
     } else if (auto next = any_by_stamp.upper_bound(imu.stamp_ns); next != any_by_stamp.end()) {
       if (auto same = any_by_stamp.find(imu.stamp_ns); same != any_by_stamp.end())
         step.step = same->second->step();
-      step.mocap_count = next->second->mocap_count();
-      step.setpoint_count = next->second->setpoint_count();
+      step.count_from(*next->second);
     }
     rec.steps.push_back(step);
   }
@@ -225,7 +230,7 @@ std::uint64_t play_lockstep_controller(const PlayOptions& options) {
     };
     while (setpoint_writer && inputs_due(rec.setpoints, setpoints_sent, step.setpoint_count))
       send(*setpoint_writer, rec.setpoints[setpoints_sent++]);
-    while (pose_writer && inputs_due(rec.poses, poses_sent, step.mocap_count))
+    while (pose_writer && inputs_due(rec.poses, poses_sent, step.pose_count))
       send(*pose_writer, rec.poses[poses_sent++]);
     while (imu_next < rec.imus.size() && rec.imus[imu_next].stamp_ns < step.stamp_ns) ++imu_next;
     if (imu_next == rec.imus.size() || rec.imus[imu_next].stamp_ns != step.stamp_ns) {
@@ -241,8 +246,9 @@ std::uint64_t play_lockstep_controller(const PlayOptions& options) {
     clock.step(step.step);
     clock.stamp_ns(step.stamp_ns);
     clock.phase(pf::msg::PHASE_CONTROL);
-    clock.mocap_count(poses_sent);
-    clock.setpoint_count(setpoints_sent);
+    // This player stands for every recorded sensor: one per topic it replays.
+    pf::service::set_sensor_counts(clock, {{"mocap", pf::dds::kMocapPose, poses_sent},
+                                           {"setpoint", pf::dds::kSetpoint, setpoints_sent}});
     clock.imu_count(imus_sent);  // the controller waits for exactly this many IMU samples
     clock_writer.write(clock);
     const auto give_up = std::chrono::steady_clock::now() + step_timeout;
