@@ -32,23 +32,23 @@ TEST(AckLedger, SensingIsDueUntilEverySensorHasAnsweredAndUntilItsLookahead) {
   AckLedger ledger;
   const std::vector<std::string> sensors{"mocap", "setpoint"};
   EXPECT_TRUE(ledger.sense_due(sensors, 0));
-  ledger.record("mocap", {0, 1, 10 * kMs});
+  ledger.record("mocap", {0, 1, 10 * kMs, ""});
   EXPECT_TRUE(ledger.sense_due(sensors, 2 * kMs)) << "the set-point source has not answered";
-  ledger.record("setpoint", {0, 1, 500 * kMs});
+  ledger.record("setpoint", {0, 1, 500 * kMs, ""});
   EXPECT_FALSE(ledger.sense_due(sensors, 2 * kMs));
   EXPECT_FALSE(ledger.sense_due(sensors, 8 * kMs));
   EXPECT_TRUE(ledger.sense_due(sensors, 10 * kMs)) << "a mocap frame";
   EXPECT_EQ(ledger.due(sensors, 10 * kMs), std::vector<std::string>{"mocap"}) << "only the mocap is asked";
-  ledger.record("mocap", {5, 2, 20 * kMs});
+  ledger.record("mocap", {5, 2, 20 * kMs, ""});
   EXPECT_FALSE(ledger.sense_due(sensors, 10 * kMs + 1));
-  ledger.record("setpoint", {5, 1, kAnyStep});
+  ledger.record("setpoint", {5, 1, kAnyStep, ""});
   EXPECT_TRUE(ledger.sense_due(sensors, 12 * kMs)) << "a source that cannot tell is asked every step";
 }
 
 TEST(AckLedger, AReSentOlderAnswerChangesNothing) {
   AckLedger ledger;
-  ledger.record("mocap", {5, 2, 20 * kMs});
-  ledger.record("mocap", {4, 1, 10 * kMs});
+  ledger.record("mocap", {5, 2, 20 * kMs, ""});
+  ledger.record("mocap", {4, 1, 10 * kMs, ""});
   EXPECT_EQ(ledger.published("mocap"), 2u);
   EXPECT_TRUE(ledger.answered("mocap", 5));
   EXPECT_FALSE(ledger.sense_due({"mocap"}, 15 * kMs));
@@ -57,8 +57,8 @@ TEST(AckLedger, AReSentOlderAnswerChangesNothing) {
 
 TEST(AckLedger, SilentListsWhoHasNotAnsweredTheStep) {
   AckLedger ledger;
-  ledger.record("mocap", {3, 0, 0});
-  ledger.record("controller", {2, 0, 0});
+  ledger.record("mocap", {3, 0, 0, ""});
+  ledger.record("controller", {2, 0, 0, ""});
   EXPECT_EQ(ledger.silent({"mocap", "controller", "logger"}, 3), "controller, logger");
   EXPECT_EQ(ledger.silent({"mocap"}, 3), "");
 }
