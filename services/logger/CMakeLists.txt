@@ -6,7 +6,7 @@ add_library(pf_logger_core STATIC
   mcap_sink.cpp)
 target_include_directories(pf_logger_core PUBLIC ${PROJECT_SOURCE_DIR}/services)
 target_link_libraries(pf_logger_core
-  PUBLIC pf_app pf_mcap
+  PUBLIC pf_app pf_mcap pf_lockstep
   PRIVATE pf_idl_source nlohmann_json::nlohmann_json spdlog::spdlog pf_warnings)
 
 add_executable(pf-logger main.cpp)

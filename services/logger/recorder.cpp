@@ -159,10 +159,10 @@ Recorder::Recorder(RecorderOptions options)
     });
   }
   write_summary();
-  truth_channel_ = channel(dds::kSimTruth);
-  imu_channel_ = channel(dds::kImu);
-  command_channel_ = channel(dds::kCommand);
-  vehicle_status_channel_ = channel(dds::kVehicleStatus);
+  truth_slot_ = recorded_slot(dds::kSimTruth);
+  imu_slot_ = recorded_slot(dds::kImu);
+  command_slot_ = recorded_slot(dds::kCommand);
+  vehicle_status_slot_ = recorded_slot(dds::kVehicleStatus);
 
   participant_ = std::make_unique<dds::Participant>(options_.domain, kLoggerNodeName,
                                                     dds::participant_profile_for(options_.qos));
@@ -241,10 +241,7 @@ void Recorder::on_sample(Channel& channel, const void* message,
 void Recorder::queue_progress(const pf::msg::LockstepClock& clock) {
   {
     std::lock_guard<std::mutex> lock(progress_queue_mutex_);
-    // Re-sent clocks repeat a step; steps only grow.
-    if (last_queued_step_ && clock.step() <= *last_queued_step_) return;
-    last_queued_step_ = clock.step();
-    unrecorded_steps_.push_back(end_request(clock));
+    progress_steps_.queue(needs_of(clock));
     progress_pending_.store(true);
   }
   advance_progress();
@@ -254,17 +251,8 @@ void Recorder::advance_progress() {
   std::optional<std::uint64_t> ack_step;
   {
     std::lock_guard<std::mutex> lock(progress_queue_mutex_);
-    std::optional<std::uint64_t> through;
-    while (!unrecorded_steps_.empty() && recorded_through(unrecorded_steps_.front())) {
-      through = unrecorded_steps_.front().step;
-      unrecorded_steps_.pop_front();
-    }
-    progress_pending_.store(!unrecorded_steps_.empty());
-    if (through &&
-        (!last_progress_ack_ || *through >= *last_progress_ack_ + pf::msg::RECORDER_PROGRESS_EVERY)) {
-      last_progress_ack_ = through;
-      ack_step = through;
-    }
+    ack_step = progress_steps_.advance([this](std::size_t slot) { return recorded_count(slot); });
+    progress_pending_.store(progress_steps_.pending());
   }
   if (ack_step) send_ack(*ack_step, "recorded through");
 }
@@ -286,7 +274,7 @@ void Recorder::on_clock(const pf::msg::LockstepClock& clock) {
         (pending_end_ && pending_end_->step == clock.step())) {
       return;
     }
-    pending_end_ = end_request(clock);
+    pending_end_ = needs_of(clock);
   }
   progress_.notify_all();
 }
@@ -299,7 +287,7 @@ void Recorder::run_worker() {
   std::unique_lock<std::mutex> lock(progress_mutex_);
   while (!stopping_) {
     if (pending_end_) {
-      const EndRequest request = *pending_end_;
+      const lockstep::StepNeeds request = *pending_end_;
       pending_end_.reset();
       end_in_progress_ = request.step;
       lock.unlock();
@@ -330,50 +318,41 @@ void Recorder::run_worker() {
 
 // IMU samples and commands are counted by the plant rather than derived from the step, because a
 // fault (a stopped IMU, a silent controller) leaves steps without them.
-Recorder::EndRequest Recorder::end_request(const pf::msg::LockstepClock& clock) const {
-  EndRequest r;
-  r.step = clock.step();
-  auto need = [&r](const Channel* c, std::uint64_t want) {
-    if (c == nullptr || !c->recorded) return;
-    for (std::size_t i = 0; i < r.needed_count; ++i) {
-      if (r.needed[i].channel == c) {
-        r.needed[i].want += want;  // a second sensor of the same topic
-        return;
-      }
-    }
-    if (r.needed_count < r.needed.size()) r.needed[r.needed_count++] = {c, want};
+lockstep::StepNeeds Recorder::needs_of(const pf::msg::LockstepClock& clock) const {
+  lockstep::StepNeeds n;
+  n.step = clock.step();
+  const auto need = [&n](std::optional<std::size_t> slot, std::uint64_t want) {
+    if (slot) n.need(*slot, want);
   };
-  need(truth_channel_, clock.step() + 1);
-  need(imu_channel_, clock.imu_count());
-  need(command_channel_, clock.command_count());
-  need(vehicle_status_channel_, clock.status_count());
+  need(truth_slot_, clock.step() + 1);
+  need(imu_slot_, clock.imu_count());
+  need(command_slot_, clock.command_count());
+  need(vehicle_status_slot_, clock.status_count());
   const std::size_t sensors = std::min(clock.sensor_topics().size(), clock.published().size());
   for (std::size_t i = 0; i < sensors; ++i) {
     const auto& topic = clock.sensor_topics()[i];
     if (topic.size() == 0) continue;  // not heard from yet: nothing to wait for
-    need(channel(topic.to_string()), clock.published()[i]);
+    need(recorded_slot(topic.to_string()), clock.published()[i]);
   }
-  return r;
+  return n;
 }
 
-bool Recorder::recorded_through(const EndRequest& request) const {
-  for (std::size_t i = 0; i < request.needed_count; ++i) {
-    if (request.needed[i].channel->vehicle_count.load() < request.needed[i].want) return false;
-  }
-  return true;
+std::uint64_t Recorder::recorded_count(std::size_t slot) const {
+  return channels_[slot]->vehicle_count.load();
 }
 
-std::vector<std::string> Recorder::end_shortfalls(const EndRequest& request) const {
+std::vector<std::string> Recorder::end_shortfalls(const lockstep::StepNeeds& request) const {
   std::vector<std::string> missing;
-  for (std::size_t i = 0; i < request.needed_count; ++i) {
-    const auto& [c, want] = request.needed[i];
-    const std::uint64_t have = c->vehicle_count.load();
-    if (have < want) missing.push_back(c->topic + " " + std::to_string(have) + "/" + std::to_string(want));
+  for (std::size_t i = 0; i < request.count; ++i) {
+    const auto [slot, want] = request.needs[i];
+    const std::uint64_t have = recorded_count(slot);
+    if (have < want)
+      missing.push_back(channels_[slot]->topic + " " + std::to_string(have) + "/" + std::to_string(want));
   }
   return missing;
 }
 
-void Recorder::answer_end(const EndRequest& request) {
+void Recorder::answer_end(const lockstep::StepNeeds& request) {
   {
     std::unique_lock<std::mutex> lock(progress_mutex_);
     end_waiting_.store(true);
@@ -463,6 +442,13 @@ void Recorder::write_summary() const {
   std::error_code error;
   std::filesystem::rename(temporary, path, error);
   if (error) throw std::runtime_error("cannot write " + path.string() + ": " + error.message());
+}
+
+std::optional<std::size_t> Recorder::recorded_slot(const std::string& topic) const {
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    if (channels_[i]->topic == topic && channels_[i]->recorded) return i;
+  }
+  return std::nullopt;
 }
 
 Recorder::Channel* Recorder::channel(const std::string& topic) const {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "dds/participant.hpp"
+#include "lockstep/recording_progress.hpp"
 #include "logger/topic_sink.hpp"
 #include "passiflight.h"
 
@@ -91,30 +92,19 @@ class Recorder {
 
  private:
   struct Channel;
-  // A step is recorded once each of these channels (when read) holds `want` samples of
-  // options.vehicle: what the plant, the controller and the sensors had published by that
-  // step's CONTROL phase (or by the END).
-  struct Needed {
-    const Channel* channel;
-    std::uint64_t want;
-  };
-  struct EndRequest {
-    std::uint64_t step = 0;
-    // The plant's four (truth, IMU, commands, statuses), then one per sensor topic read here:
-    // the sum over that topic's sensors. Fixed size: one is queued per progress clock.
-    std::array<Needed, 4 + 8> needed{};
-    std::size_t needed_count = 0;
-  };
-  EndRequest end_request(const pf::msg::LockstepClock& clock) const;
+  // What a clock's step needs recorded, per channel slot (an index into channels_, of those
+  // recorded): what the plant, the controller and the sensors had published by that step's CONTROL
+  // phase (or by the END).
+  lockstep::StepNeeds needs_of(const pf::msg::LockstepClock& clock) const;
+  std::uint64_t recorded_count(std::size_t slot) const;
 
   template <class PubSubType>
   void subscribe(Channel& channel);
   void on_sample(Channel& channel, const void* message, const eprosima::fastdds::dds::SampleInfo& info);
   void on_clock(const pf::msg::LockstepClock& clock);
   void run_worker();
-  void answer_end(const EndRequest& request);
-  std::vector<std::string> end_shortfalls(const EndRequest& request) const;
-  bool recorded_through(const EndRequest& request) const;
+  void answer_end(const lockstep::StepNeeds& request);
+  std::vector<std::string> end_shortfalls(const lockstep::StepNeeds& request) const;
   void queue_progress(const pf::msg::LockstepClock& clock);
   void advance_progress();
   void send_ack(std::uint64_t step, const char* why);
@@ -123,32 +113,28 @@ class Recorder {
   void for_each_sink(void (TopicSink::*step)());
   void write_summary() const;
   Channel* channel(const std::string& topic) const;
+  std::optional<std::size_t> recorded_slot(const std::string& topic) const;
 
   RecorderOptions options_;
   std::vector<std::string> recorded_topics_;
   std::vector<SinkFactory> sink_factories_;
   std::chrono::steady_clock::time_point started_;
   std::vector<std::unique_ptr<Channel>> channels_;
-  // The channels a lockstep step's completeness is judged by (null when not read).
-  const Channel* truth_channel_ = nullptr;
-  const Channel* imu_channel_ = nullptr;
-  const Channel* command_channel_ = nullptr;
-  const Channel* vehicle_status_channel_ = nullptr;
+  // The plant's channels a lockstep step's completeness is judged by (none when not recorded).
+  std::optional<std::size_t> truth_slot_, imu_slot_, command_slot_, vehicle_status_slot_;
 
   // Guards the handshake state below; also what the worker sleeps on.
   mutable std::mutex progress_mutex_;
   mutable std::condition_variable progress_;
-  std::optional<EndRequest> pending_end_;
+  std::optional<lockstep::StepNeeds> pending_end_;
   std::optional<std::uint64_t> end_in_progress_;
   std::optional<std::uint64_t> end_acked_;
   bool stopping_ = false;
   std::atomic<bool> end_waiting_{false};  // an END handshake is counting samples
 
-  // Lockstep progress: CONTROL steps seen but not yet fully recorded, oldest first.
+  // Lockstep progress: steps seen but not yet fully recorded.
   std::mutex progress_queue_mutex_;
-  std::deque<EndRequest> unrecorded_steps_;
-  std::optional<std::uint64_t> last_queued_step_;
-  std::optional<std::uint64_t> last_progress_ack_;
+  lockstep::RecordingProgress progress_steps_{pf::msg::RECORDER_PROGRESS_EVERY};
   std::atomic<bool> progress_pending_{false};
 
   std::mutex finish_mutex_;

@@ -2,6 +2,7 @@
 
 #include "lockstep/ack_ledger.hpp"
 #include "lockstep/lookahead.hpp"
+#include "lockstep/recording_progress.hpp"
 #include "lockstep/sensor_counts.hpp"
 
 namespace pf::lockstep {
@@ -87,6 +88,54 @@ TEST(SensorCounts, ASensorThatNeverAnsweredCountsNothingOnAnyTopic) {
   EXPECT_EQ(counts[1].published, 0u);
   EXPECT_EQ(due_on(counts, ""), 0u);
   EXPECT_EQ(topics_of(counts), (std::vector<std::string>{"pf/mocap/pose"}));
+}
+
+StepNeeds needs(uint64_t step, std::initializer_list<StepNeeds::Need> list) {
+  StepNeeds n;
+  n.step = step;
+  for (const auto& [slot, want] : list) n.need(slot, want);
+  return n;
+}
+
+TEST(RecordingProgress, AStepIsRecordedOnceEveryTopicHoldsWhatItNeeds) {
+  StepNeeds n = needs(4, {{0, 5}, {2, 3}, {2, 4}});  // slot 2: two sensors of one topic
+  ASSERT_EQ(n.count, 2u);
+  EXPECT_EQ(n.needs[1].want, 7u);
+  std::array<uint64_t, 3> have = {5, 0, 6};
+  const auto counts = [&](std::size_t slot) { return have[slot]; };
+  EXPECT_FALSE(n.met(counts));
+  have[2] = 7;
+  EXPECT_TRUE(n.met(counts));
+}
+
+TEST(RecordingProgress, AcksComeInOrderAtMostEveryNStepsAndNeverAhead) {
+  RecordingProgress progress(16);
+  std::array<uint64_t, 1> have = {0};
+  const auto counts = [&](std::size_t slot) { return have[slot]; };
+  for (uint64_t s : {0u, 16u, 32u, 48u}) progress.queue(needs(s, {{0, s + 1}}));
+  progress.queue(needs(16, {{0, 1000}}));  // a re-sent older clock: ignored
+  EXPECT_EQ(progress.advance(counts), std::nullopt);
+  EXPECT_TRUE(progress.pending());
+  have[0] = 17;  // steps 0 and 16 are recorded: the first ack says 16
+  EXPECT_EQ(progress.advance(counts), std::optional<uint64_t>(16));
+  have[0] = 40;  // 32 is recorded, 16 steps past the last ack; 48 is not
+  EXPECT_EQ(progress.advance(counts), std::optional<uint64_t>(32));
+  EXPECT_EQ(progress.advance(counts), std::nullopt);  // nothing new
+  have[0] = 49;
+  EXPECT_EQ(progress.advance(counts), std::optional<uint64_t>(48));
+  EXPECT_FALSE(progress.pending());
+}
+
+TEST(RecordingProgress, StepsCloserThanTheAckPeriodAreAckedTogether) {
+  RecordingProgress progress(16);
+  std::array<uint64_t, 1> have = {100};
+  const auto counts = [&](std::size_t slot) { return have[slot]; };
+  progress.queue(needs(0, {{0, 1}}));
+  EXPECT_EQ(progress.advance(counts), std::optional<uint64_t>(0));
+  progress.queue(needs(5, {{0, 6}}));
+  EXPECT_EQ(progress.advance(counts), std::nullopt);  // recorded, but 5 < 0 + 16
+  progress.queue(needs(20, {{0, 21}}));
+  EXPECT_EQ(progress.advance(counts), std::optional<uint64_t>(20));
 }
 
 }  // namespace
