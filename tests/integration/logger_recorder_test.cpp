@@ -345,6 +345,29 @@ void publish_all(dds::Writer<Message>& writer, const std::vector<Message>& sampl
   for (const auto& s : samples) ASSERT_TRUE(writer.write(s));
 }
 
+// What an unfaulted plant and controller publish through step `steps`: truth and IMU at every
+// step including the END's, a command for each step before it.
+struct PlantSamples {
+  explicit PlantSamples(int steps) {
+    for (int k = 0; k <= steps; ++k) truth.push_back(make_truth(1, k));
+    for (int k = 0; k <= steps; ++k) imu.push_back(make_imu(1, k));
+    for (int k = 0; k < steps; ++k) command.push_back(make_command(1, k));
+  }
+  void publish(Publisher& pub) const {
+    publish_all(pub.truth, truth);
+    publish_all(pub.imu, imu);
+    publish_all(pub.command, command);
+  }
+  void expect_recorded(const fs::path& dir) const {
+    expect_csv(dir / "pf_sim_truth.csv", truth);
+    expect_csv(dir / "pf_vehicle_imu.csv", imu);
+    expect_csv(dir / "pf_vehicle_command.csv", command);
+  }
+  std::vector<pf::msg::SimTruth> truth;
+  std::vector<pf::msg::ImuState> imu;
+  std::vector<pf::msg::ActuatorCommand> command;
+};
+
 TEST(Recorder, EndHandshakeAcksOnlyAfterEverySampleIsOnDisk) {
   TempDir dir("handshake");
   Recorder recorder(test_options(150, dir.path()));
@@ -438,17 +461,10 @@ TEST(Recorder, EndBeforeItsSamplesWaitsForThem) {
 
   constexpr int kSteps = 3;
   ASSERT_TRUE(pub.clock.write(make_end(1, kSteps, 2, 1)));
-  std::vector<pf::msg::SimTruth> truth;
-  std::vector<pf::msg::ImuState> imu;
-  std::vector<pf::msg::ActuatorCommand> command;
-  for (int k = 0; k <= kSteps; ++k) truth.push_back(make_truth(1, k));
-  for (int k = 0; k <= kSteps; ++k) imu.push_back(make_imu(1, k));
-  for (int k = 0; k < kSteps; ++k) command.push_back(make_command(1, k));
+  const PlantSamples plant(kSteps);
   const std::vector<pf::msg::MocapPose> pose{make_pose(1, 0), make_pose(1, 1)};
   const std::vector<pf::msg::Setpoint> setpoint{make_setpoint(1, 0)};
-  publish_all(pub.truth, truth);
-  publish_all(pub.imu, imu);
-  publish_all(pub.command, command);
+  plant.publish(pub);
   publish_all(pub.pose, pose);
   publish_all(pub.setpoint, setpoint);
 
@@ -456,9 +472,7 @@ TEST(Recorder, EndBeforeItsSamplesWaitsForThem) {
   ASSERT_TRUE(ack.has_value());
   EXPECT_EQ(ack->step(), static_cast<std::uint64_t>(kSteps));
   EXPECT_EQ(ack->published_count(), 4u + 4u + 3u + 2u + 1u + 1u);
-  expect_csv(dir.path() / "pf_sim_truth.csv", truth);
-  expect_csv(dir.path() / "pf_vehicle_imu.csv", imu);
-  expect_csv(dir.path() / "pf_vehicle_command.csv", command);
+  plant.expect_recorded(dir.path());
   expect_csv(dir.path() / "pf_mocap_pose.csv", pose);
   expect_csv(dir.path() / "pf_setpoint.csv", setpoint);
 }
@@ -477,17 +491,10 @@ TEST(Recorder, EndWaitsForEverySensorOfATopic) {
   end.sensor_topics({dds::kMocapPose, dds::kSetpoint, dds::kMocapPose, ""});  // the last never acked
   end.published({2, 0, 3, 0});
   ASSERT_TRUE(pub.clock.write(end));
-  std::vector<pf::msg::SimTruth> truth;
-  std::vector<pf::msg::ImuState> imu;
-  std::vector<pf::msg::ActuatorCommand> command;
-  for (int k = 0; k <= kSteps; ++k) truth.push_back(make_truth(1, k));
-  for (int k = 0; k <= kSteps; ++k) imu.push_back(make_imu(1, k));
-  for (int k = 0; k < kSteps; ++k) command.push_back(make_command(1, k));
+  const PlantSamples plant(kSteps);
   std::vector<pf::msg::MocapPose> pose;
   for (int k = 0; k < 5; ++k) pose.push_back(make_pose(1, k));
-  publish_all(pub.truth, truth);
-  publish_all(pub.imu, imu);
-  publish_all(pub.command, command);
+  plant.publish(pub);
   // The first source's two frames alone do not complete the step...
   publish_all(pub.pose, std::vector<pf::msg::MocapPose>(pose.begin(), pose.begin() + 2));
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
@@ -498,6 +505,7 @@ TEST(Recorder, EndWaitsForEverySensorOfATopic) {
   ASSERT_TRUE(ack.has_value());
   EXPECT_EQ(ack->step(), static_cast<std::uint64_t>(kSteps));
   EXPECT_EQ(ack->published_count(), 4u + 4u + 3u + 5u + 1u);
+  plant.expect_recorded(dir.path());
   expect_csv(dir.path() / "pf_mocap_pose.csv", pose);
 }
 
