@@ -8,7 +8,7 @@
 #include "dds/app.hpp"
 #include "mocap/backend_factory.hpp"
 #include "mocap/dds_pose_sink.hpp"
-#include "sim/loop_timing.hpp"
+#include "sim/frame_schedule.hpp"
 #include "support/clock_qos.hpp"
 #include "support/close_guard.hpp"
 
@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
     const std::string health_name = "pf-" + config.lockstep_node;
     const double hz =
         config.rate_hz > 0 ? config.rate_hz : pf::control::load_profile(config.profile).position_rate_hz;
-    const auto period = pf::sim::LoopTiming::from_rates(hz, hz).attitude_period_ns;
+    // Any rate: its frames fall on the plant's first step at or after each frame time.
+    const auto period = pf::sim::FrameSchedule::period_of(hz);
 
     pf::dds::Participant participant(common.domain, "pf-mocap",
                                      pf::service::participant_profile(config.clock));

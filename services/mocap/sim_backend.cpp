@@ -21,6 +21,7 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
       period_ns_(period_ns),
       model_(sim::noise_by_name(config.sim.noise), config.sim.seed),
       dropout_rng_(sim::stream_seed(config.sim.seed, kDropoutStream)),
+      frames_(period_ns),
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
                                            {"stop", "freeze", "untracked"})) {
   const auto qos = service::qos_set(config_.clock);
@@ -57,7 +58,8 @@ void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
     history_.pop_front();
   if (history_.empty() || history_.front().stamp_ns() + latency_ns != truth.stamp_ns()) return;
   const pf::msg::SimTruth& measured = history_.front();
-  if (measured.stamp_ns() % period_ns_ != 0) return;  // not a mocap frame time
+  if (!frames_.due(measured.stamp_ns())) return;  // no frame time since the last frame
+  frames_.take(measured.stamp_ns());
   ++frame_;
   const bool dropped = config_.sim.dropout_probability > 0.0 &&
                        0.5 * (dropout_rng_.next() + 1.0) < config_.sim.dropout_probability;

@@ -8,6 +8,7 @@
 #include "dds/app.hpp"
 #include "mocap/mocap_backend.hpp"
 #include "mocap/mocap_config.hpp"
+#include "sim/frame_schedule.hpp"
 #include "sim/measurement.hpp"
 #include "support/event_queue.hpp"
 #include "support/fault.hpp"
@@ -38,6 +39,7 @@ class SimBackend final : public MocapBackend {
   std::deque<pf::msg::SimTruth> history_;  // for latency: the truth samples not yet reported
   uint64_t last_truth_step_ = UINT64_MAX;
   uint64_t frame_ = 0;
+  sim::FrameSchedule frames_;
   service::Fault fault_;
   bool fault_logged_ = false;
   std::optional<MocapSample> frozen_;

@@ -104,7 +104,8 @@ TEST(StackLockstep, SameSeedGivesByteIdenticalCommandLogsAndMatchesInProcessNois
 }
 
 // A second mocap system is one more ack name in the plant's sensor list, with no change to the
-// protocol's types: its 125 Hz frames off the 100 Hz grid get sensing rounds of their own, the
+// protocol's types: its 120 Hz frames, at the 500 Hz plant's first step at or after each frame
+// time, get sensing rounds of their own where they miss the 100 Hz grid, the
 // controller takes both systems' poses (in an order of their content, not of their arrival), the
 // recorder waits for both, and the run is as deterministic as with one.
 TEST(StackLockstep, TwoMocapSourcesNeedNoProtocolChangeAndStayDeterministic) {
@@ -117,18 +118,19 @@ TEST(StackLockstep, TwoMocapSourcesNeedNoProtocolChangeAndStayDeterministic) {
     return dir / "run";
   };
   const auto first = fly(134), second = fly(135);
-  // Frames at every 10 ms (600 in 6 s) and every 8 ms (750), 150 of them at the same instants.
-  EXPECT_EQ(steps_and_sensing_rounds(first), std::make_pair(3000L, 1200L)) << read_file(first / "plant.log");
+  // Frames at every 10 ms (600 in 6 s) and at the steps after every 8.33 ms (720), 240 of them at
+  // the same steps.
+  EXPECT_EQ(steps_and_sensing_rounds(first), std::make_pair(3000L, 1080L)) << read_file(first / "plant.log");
   const std::string commands = read_file(first / "logger" / "pf_vehicle_command.csv");
   EXPECT_EQ(std::count(commands.begin(), commands.end(), '\n'), 1 + 3000);
   EXPECT_TRUE(commands == read_file(second / "logger" / "pf_vehicle_command.csv"))
       << "command logs differ between two runs with the same seeds";
-  // Every frame of both systems is recorded (the END counts 1350; a final pose at the END's own
+  // Every frame of both systems is recorded (the END counts 1320; a final pose at the END's own
   // step may follow it from each), and the END clock lists both with their topic.
   const std::string poses = read_file(first / "logger" / "pf_mocap_pose.csv");
   const auto pose_rows = std::count(poses.begin(), poses.end(), '\n') - 1;
-  EXPECT_GE(pose_rows, 1350);
-  EXPECT_LE(pose_rows, 1352);
+  EXPECT_GE(pose_rows, 1320);
+  EXPECT_LE(pose_rows, 1322);
   const std::string clock = read_file(first / "logger" / "pf_lockstep_clock.csv");
   const auto last_row = clock.substr(clock.rfind('\n', clock.size() - 2) + 1);
   EXPECT_NE(last_row.find(",mocap;mocap2;setpoint,pf/mocap/pose;pf/mocap/pose;pf/setpoint,"),

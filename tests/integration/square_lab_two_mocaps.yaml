@@ -1,4 +1,4 @@
-# The lab square in lockstep with a second simulated mocap system at 125 Hz beside the 100 Hz one:
+# The lab square in lockstep with a second simulated mocap system at 120 Hz (OptiTrack's usual rate) beside the 100 Hz one:
 # no protocol change, only a second ack name (mocap2) in the plant's sensor list. Its frames off
 # the 100 Hz grid are extra sensing rounds; the controller takes both systems' poses.
 name: square-lab-two-mocaps
@@ -20,7 +20,7 @@ processes:
   - name: mocap2
     exec: pf-mocap
     config: ../../services/mocap/mocap.yaml
-    args: ["--clock", "lockstep", "--rate", "125", "--noise", "paper", "--seed", "2", "--lockstep-node", "mocap2"]
+    args: ["--clock", "lockstep", "--rate", "120", "--noise", "paper", "--seed", "2", "--lockstep-node", "mocap2"]
   - name: setpoint
     exec: pf-setpoint
     config: ../../services/setpoint/setpoint.yaml

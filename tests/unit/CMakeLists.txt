@@ -11,7 +11,8 @@ add_executable(pf_core_tests
   vehicle_test.cpp
   setpoint_mux_test.cpp
   lockstep_test.cpp
-  command_latency_test.cpp)
+  command_latency_test.cpp
+  frame_schedule_test.cpp)
 target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core pf_vehicle pf_lockstep GTest::gtest_main pf_warnings)
 gtest_discover_tests(pf_core_tests PROPERTIES LABELS unit)
 
