@@ -38,16 +38,16 @@ uint64_t AckLedger::published(const std::string& node) const {
   return it == answers_.end() ? 0 : it->second.published;
 }
 
+SensorCount AckLedger::count(const std::string& sensor) const {
+  auto it = answers_.find(sensor);
+  if (it == answers_.end()) return {sensor, "", 0};
+  return {sensor, it->second.topic, it->second.published};
+}
+
 std::vector<SensorCount> AckLedger::counts(const std::vector<std::string>& sensors) const {
   std::vector<SensorCount> out;
   out.reserve(sensors.size());
-  for (const auto& s : sensors) {
-    auto it = answers_.find(s);
-    if (it == answers_.end())
-      out.push_back({s, "", 0});
-    else
-      out.push_back({s, it->second.topic, it->second.published});
-  }
+  for (const auto& s : sensors) out.push_back(count(s));
   return out;
 }
 

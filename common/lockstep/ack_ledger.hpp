@@ -33,7 +33,9 @@ class AckLedger {
   bool answered(const std::string& node, uint64_t step) const;
   // Samples the node had published at its last answer (0 before any).
   uint64_t published(const std::string& node) const;
-  // The listed sensors' last answers, in list order (topic "" and 0 for one that never answered).
+  // A sensor's last answer as a count (topic "" and 0 if it never answered), and the listed
+  // sensors' in list order.
+  SensorCount count(const std::string& sensor) const;
   std::vector<SensorCount> counts(const std::vector<std::string>& sensors) const;
 
  private:

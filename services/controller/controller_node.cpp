@@ -285,7 +285,7 @@ bool ControllerNode::try_answer_control() {
       const std::string sensor = name.to_string();
       if (!sensor_acks_.answered(sensor, clock.step())) return false;
       for (auto& c : counts) {
-        if (c.name == sensor) c = sensor_acks_.counts({sensor}).front();
+        if (c.name == sensor) c = sensor_acks_.count(sensor);
       }
     }
   }
