@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <tuple>
+#include <utility>
 
 #include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
@@ -63,37 +65,20 @@ ControllerNode::ControllerNode(dds::Participant& participant, uint32_t vehicle,
   command_writer_ = participant.make_writer<pf::msg::ActuatorCommandPubSubType>(dds::kCommand, qos);
   status_writer_ = participant.make_writer<pf::msg::ControllerStatusPubSubType>(dds::kControllerStatus, qos);
   auto mine = [this](auto&& msg) { return msg.vehicle_id() == vehicle_; };
-  pose_reader_ = participant.make_reader<pf::msg::MocapPosePubSubType>(
-      dds::kMocapPose,
-      [this, mine](const auto& m) {
-        if (mine(m)) events_.push(m);
-      },
-      qos);
-  imu_reader_ = participant.make_reader<pf::msg::ImuStatePubSubType>(
-      dds::kImu,
-      [this, mine](const auto& m) {
-        if (mine(m)) events_.push(m);
-      },
-      qos);
-  setpoint_reader_ = participant.make_reader<pf::msg::SetpointPubSubType>(
-      dds::kSetpoint,
-      [this, mine](const auto& m) {
-        if (mine(m)) events_.push(m);
-      },
-      qos);
-  control_reader_ = participant.make_reader<pf::msg::VehicleControlPubSubType>(dds::kVehicleControl,
-                                                                               [this, mine](const auto& m) {
-                                                                                 if (mine(m)) events_.push(m);
-                                                                               });
+  auto handle = [this, mine](const auto& m) {
+    if (mine(m)) deliver(m);
+  };
+  pose_reader_ = participant.make_reader<pf::msg::MocapPosePubSubType>(dds::kMocapPose, handle, qos);
+  imu_reader_ = participant.make_reader<pf::msg::ImuStatePubSubType>(dds::kImu, handle, qos);
+  setpoint_reader_ = participant.make_reader<pf::msg::SetpointPubSubType>(dds::kSetpoint, handle, qos);
+  control_reader_ = participant.make_reader<pf::msg::VehicleControlPubSubType>(dds::kVehicleControl, handle);
   if (lockstep_) {
     ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
-    clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(dds::kLockstepClock,
-                                                                              [this, mine](const auto& m) {
-                                                                                if (mine(m)) events_.push(m);
-                                                                              });
+    clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(dds::kLockstepClock, handle);
+    // Its own acks come back on this reader too (on the writing thread): dropped before the lock.
     sensor_ack_reader_ = participant.make_reader<pf::msg::LockstepAckPubSubType>(
         dds::kLockstepAck, [this, mine](const pf::msg::LockstepAck& a) {
-          if (mine(a) && a.node().to_string() != service::kControllerPeer) events_.push(a);
+          if (mine(a) && std::strcmp(a.node().c_str(), service::kControllerPeer) != 0) deliver(a);
         });
   }
   const auto& f = core_.failsafe_config();
@@ -347,87 +332,123 @@ void ControllerNode::answer_step(uint64_t step, uint64_t now) {
     publish_status(*status_due_stamp_, now);
     status_due_stamp_.reset();
   }
-  if (!sent) service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, step, commands_sent_);
+  if (!sent) queue_ack(step);
   last_answered_step_ = step;
 }
 
-int ControllerNode::run() {
-  auto next_check = std::chrono::steady_clock::now();
-  auto last_turn = next_check;
-  while (!dds::StopSignal::requested()) {
-    auto event = events_.pop(lockstep_ ? std::chrono::milliseconds(200) : kCheckPeriod);
-    const auto turn = std::chrono::steady_clock::now();
-    if (!lockstep_ && turn - last_turn > kOwnStall)
-      next_check = std::max(next_check, turn + kDrainAfterOwnStall);
-    last_turn = turn;
-    // Only with the queue drained: after this process was descheduled, samples already waiting
-    // must refresh the ages before the watchdog judges them.
-    if (!lockstep_ && !event && std::chrono::steady_clock::now() >= next_check) {
-      check(service::monotonic_ns());
-      next_check = std::chrono::steady_clock::now() + kCheckPeriod;
-    }
-    if (!event) continue;
-    const uint64_t now = lockstep_ ? 0 : service::monotonic_ns();
-    if (auto* s = std::get_if<pf::msg::Setpoint>(&*event)) {
-      ++setpoints_received_;
-      if (lockstep_)
-        pending_setpoints_.push_back(*s);
-      else
-        handle_setpoint(*s, now);
-    } else if (auto* p = std::get_if<pf::msg::MocapPose>(&*event)) {
-      ++poses_received_;
-      if (lockstep_)
-        pending_poses_.push_back(*p);
-      else
-        handle_pose(*p, now);
-    } else if (auto* imu = std::get_if<pf::msg::ImuState>(&*event)) {
-      ++imu_received_;
-      if (lockstep_)
-        pending_imu_.push_back(*imu);
-      else
-        handle_imu(*imu, now);
-    } else if (auto* control = std::get_if<pf::msg::VehicleControl>(&*event)) {
-      // Lockstep: simulated time of the last step answered; an operator's ARM is not part of
-      // the deterministic schedule anyway.
-      handle_control(*control, lockstep_ ? (last_command_ ? last_command_->stamp_ns() : 0) : now);
-    } else if (auto* ack = std::get_if<pf::msg::LockstepAck>(&*event)) {
-      sensor_acks_.record(ack->node().to_string(), {ack->step(), ack->published_count(),
-                                                    ack->next_publish_ns(), ack->topic().to_string()});
-    } else {
-      const auto& clock = std::get<pf::msg::LockstepClock>(*event);
-      if (clock.phase() == pf::msg::PHASE_END) {
-        spdlog::info("lockstep run ended at step {}: {} commands, {} set-points rejected", clock.step(),
-                     commands_sent_, core_.setpoints_rejected());
-        return 0;
-      }
-      if (!clock.lookahead()) {
-        lockstep_sensors_.reset();  // every step has a clock: answer clocks only
-      } else if (!lockstep_sensors_) {
-        lockstep_sensors_.emplace();  // the same list all run long
-        for (const auto& name : clock.sensors()) lockstep_sensors_->push_back(name.to_string());
-      }
-      // A progress sample is answered by nobody, but it may be what makes a waiting IMU answerable.
-      const bool answerable =
-          clock.phase() == pf::msg::PHASE_CONTROL || clock.phase() == pf::msg::PHASE_SENSE;
-      if (!answerable || (last_answered_step_ && clock.step() < *last_answered_step_)) {
-        // nothing to answer; an old clock repeated
-      } else if (last_answered_step_ == clock.step()) {
-        // The plant re-sent the phase: answer again, the same way.
-        if (last_command_ && last_command_->state_stamp_ns() == clock.stamp_ns()) {
-          command_writer_.write(*last_command_);
-        } else {
-          service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, clock.step(), commands_sent_);
-        }
-      } else {
-        pending_control_ = clock;
-      }
-    }
+void ControllerNode::queue_ack(uint64_t step) {
+  if (acks_out_count_ == acks_out_.size()) {
+    // Never more than two per sample (a repeated phase, then the next step); kept bounded.
+    acks_out_[acks_out_count_ - 1] = {step, commands_sent_};
+    return;
+  }
+  acks_out_[acks_out_count_++] = {step, commands_sent_};
+}
+
+template <class Msg>
+void ControllerNode::deliver(const Msg& m) {
+  std::array<OutgoingAck, 4> acks{};
+  std::size_t ack_count = 0;
+  dispatch_.run([&] {
+    on_sample(m, lockstep_ ? 0 : service::monotonic_ns());
     if (lockstep_) {
       if (pending_control_)
         try_answer_control();
       else
         try_answer_quiet();
     }
+    acks = acks_out_;
+    ack_count = std::exchange(acks_out_count_, 0);
+  });
+  for (std::size_t i = 0; i < ack_count; ++i)
+    service::send_ack(ack_writer_, vehicle_, service::kControllerPeer, acks[i].step, acks[i].commands_sent);
+}
+
+void ControllerNode::on_sample(const pf::msg::Setpoint& s, uint64_t now_ns) {
+  ++setpoints_received_;
+  if (lockstep_)
+    pending_setpoints_.push_back(s);
+  else
+    handle_setpoint(s, now_ns);
+}
+
+void ControllerNode::on_sample(const pf::msg::MocapPose& p, uint64_t now_ns) {
+  ++poses_received_;
+  if (lockstep_)
+    pending_poses_.push_back(p);
+  else
+    handle_pose(p, now_ns);
+}
+
+void ControllerNode::on_sample(const pf::msg::ImuState& imu, uint64_t now_ns) {
+  ++imu_received_;
+  if (lockstep_)
+    pending_imu_.push_back(imu);
+  else
+    handle_imu(imu, now_ns);
+}
+
+void ControllerNode::on_sample(const pf::msg::VehicleControl& c, uint64_t now_ns) {
+  // Lockstep: simulated time of the last step answered; an operator's ARM is not part of the
+  // deterministic schedule anyway.
+  handle_control(c, lockstep_ ? (last_command_ ? last_command_->stamp_ns() : 0) : now_ns);
+}
+
+void ControllerNode::on_sample(const pf::msg::LockstepAck& a, uint64_t) {
+  sensor_acks_.record(a.node().to_string(),
+                      {a.step(), a.published_count(), a.next_publish_ns(), a.topic().to_string()});
+}
+
+void ControllerNode::on_sample(const pf::msg::LockstepClock& clock, uint64_t) {
+  if (clock.phase() == pf::msg::PHASE_END) {
+    spdlog::info("lockstep run ended at step {}: {} commands, {} set-points rejected", clock.step(),
+                 commands_sent_, core_.setpoints_rejected());
+    dispatch_.finish();
+    return;
+  }
+  if (!clock.lookahead()) {
+    lockstep_sensors_.reset();  // every step has a clock: answer clocks only
+  } else if (!lockstep_sensors_) {
+    lockstep_sensors_.emplace();  // the same list all run long
+    for (const auto& name : clock.sensors()) lockstep_sensors_->push_back(name.to_string());
+  }
+  // A progress sample is answered by nobody, but it may be what makes a waiting IMU answerable.
+  const bool answerable = clock.phase() == pf::msg::PHASE_CONTROL || clock.phase() == pf::msg::PHASE_SENSE;
+  if (!answerable || (last_answered_step_ && clock.step() < *last_answered_step_)) {
+    // nothing to answer; an old clock repeated
+  } else if (last_answered_step_ == clock.step()) {
+    // The plant re-sent the phase: answer again, the same way.
+    if (last_command_ && last_command_->state_stamp_ns() == clock.stamp_ns()) {
+      command_writer_.write(*last_command_);
+    } else {
+      queue_ack(clock.step());
+    }
+  } else {
+    pending_control_ = clock;
+  }
+}
+
+int ControllerNode::run() {
+  if (!lockstep_) return run_realtime_watchdog();
+  // Every sample is handled where it arrives; this thread only waits for the END.
+  while (!dds::StopSignal::requested() && !dispatch_.wait_finished(std::chrono::milliseconds(50))) {
+  }
+  return 0;
+}
+
+int ControllerNode::run_realtime_watchdog() {
+  auto next_check = std::chrono::steady_clock::now();
+  auto last_turn = next_check;
+  while (!dds::StopSignal::requested()) {
+    dispatch_.wait_finished(kCheckPeriod);
+    const auto turn = std::chrono::steady_clock::now();
+    // A turn this late means this process did not run: the samples its inputs sent meanwhile
+    // are still coming in on the DDS threads and must refresh the ages before they are judged.
+    if (turn - last_turn > kOwnStall) next_check = std::max(next_check, turn + kDrainAfterOwnStall);
+    last_turn = turn;
+    if (turn < next_check) continue;
+    dispatch_.run([&] { check(service::monotonic_ns()); });
+    next_check = std::chrono::steady_clock::now() + kCheckPeriod;
   }
   return 0;
 }

@@ -4,16 +4,16 @@
 // In lockstep it answers each control phase once it holds exactly the inputs of that step (the
 // counts in the clock sample say how many), so every run computes the same bits; its clock is
 // then simulated time, so a fault is detected at the same step in every run.
+#include <array>
 #include <deque>
-#include <variant>
 
 #include "controller/controller_core.hpp"
 #include "controller/setpoint_mux.hpp"
 #include "dds/app.hpp"
 #include "lockstep/ack_ledger.hpp"
 #include "support/clock_mode.hpp"
-#include "support/event_queue.hpp"
 #include "support/fault.hpp"
+#include "support/inline_dispatch.hpp"
 
 namespace pf::controller {
 
@@ -34,11 +34,26 @@ class ControllerNode {
  public:
   ControllerNode(dds::Participant& participant, uint32_t vehicle, const control::ControllerProfile& profile,
                  const ControllerNodeConfig& config, dds::HealthPublisher& health);
+  ~ControllerNode() { dispatch_.close(); }
+  ControllerNode(const ControllerNode&) = delete;
+  ControllerNode& operator=(const ControllerNode&) = delete;
   int run();
 
  private:
-  using Event = std::variant<pf::msg::MocapPose, pf::msg::ImuState, pf::msg::Setpoint, pf::msg::LockstepClock,
-                             pf::msg::LockstepAck, pf::msg::VehicleControl>;
+  // Handles one sample on the DDS thread that delivered it (see InlineDispatch), then, in
+  // lockstep, answers the step if that sample completed it.
+  template <class Msg>
+  void deliver(const Msg& m);
+  void on_sample(const pf::msg::Setpoint& s, uint64_t now_ns);
+  void on_sample(const pf::msg::MocapPose& p, uint64_t now_ns);
+  void on_sample(const pf::msg::ImuState& imu, uint64_t now_ns);
+  void on_sample(const pf::msg::VehicleControl& c, uint64_t now_ns);
+  void on_sample(const pf::msg::LockstepAck& a, uint64_t now_ns);
+  void on_sample(const pf::msg::LockstepClock& clock, uint64_t now_ns);
+  // The controller reads pf/lockstep/ack too, so its own acks leave after the handler (see
+  // InlineDispatch): queued here, sent by deliver().
+  void queue_ack(uint64_t step);
+  int run_realtime_watchdog();
   void handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns);
   void handle_pose(const pf::msg::MocapPose& p, uint64_t now_ns);
   // Returns whether a command was sent.
@@ -64,7 +79,7 @@ class ControllerNode {
   uint64_t mux_applied_version_ = 0;
   std::optional<std::string> mux_owner_logged_;
   dds::HealthPublisher& health_;
-  service::EventQueue<Event> events_;
+  service::InlineDispatch dispatch_;
   dds::Writer<pf::msg::ActuatorCommand> command_writer_;
   dds::Writer<pf::msg::ControllerStatus> status_writer_;
   dds::Writer<pf::msg::LockstepAck> ack_writer_;
@@ -97,6 +112,12 @@ class ControllerNode {
   std::string last_reason_;
   bool last_pose_late_ = false;
   bool fault_logged_ = false;
+  struct OutgoingAck {
+    uint64_t step = 0;
+    uint64_t commands_sent = 0;
+  };
+  std::array<OutgoingAck, 4> acks_out_{};
+  std::size_t acks_out_count_ = 0;
 };
 
 }  // namespace pf::controller

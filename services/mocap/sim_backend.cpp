@@ -28,13 +28,13 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
   truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
       dds::kSimTruth,
       [this](const pf::msg::SimTruth& t) {
-        if (t.vehicle_id() == vehicle_) events_.push(t);
+        if (t.vehicle_id() == vehicle_) dispatch_.run([&] { on_truth_sample(t); });
       },
       qos);
   if (config_.clock == service::ClockMode::Lockstep) {
     clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
         dds::kLockstepClock, [this](const pf::msg::LockstepClock& c) {
-          if (c.vehicle_id() == vehicle_) events_.push(c);
+          if (c.vehicle_id() == vehicle_) dispatch_.run([&] { on_clock(c); });
         });
     ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
   }
@@ -93,39 +93,59 @@ void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
   sink.publish(out);
 }
 
-int SimBackend::run(PoseSink& sink) {
-  const bool lockstep = config_.clock == service::ClockMode::Lockstep;
-  constexpr uint64_t kNone = UINT64_MAX;
-  uint64_t pending_sense = kNone;  // a sensing phase whose truth sample has not arrived yet
-  uint64_t pending_stamp = 0;
-  uint64_t acked_step = UINT64_MAX;
-  uint64_t acked_stamp = 0;
-  while (!dds::StopSignal::requested()) {
-    auto event = events_.pop(std::chrono::milliseconds(200));
-    if (!event) continue;
-    if (auto* truth = std::get_if<pf::msg::SimTruth>(&*event)) {
-      on_truth(*truth, sink);
-    } else {
-      const auto& clock = std::get<pf::msg::LockstepClock>(*event);
-      if (clock.phase() == pf::msg::PHASE_END) {
-        spdlog::info("lockstep run ended at step {}: {} poses published", clock.step(), sink.published());
-        return 0;
-      }
-      if (clock.phase() != pf::msg::PHASE_SENSE || !service::asked(clock, config_.lockstep_node)) continue;
-      if (clock.step() == acked_step) {
-        ack(acked_step, acked_stamp, sink.published());  // the plant re-sent: answer again
-        continue;
-      }
-      pending_sense = clock.step();
-      pending_stamp = clock.stamp_ns();
-    }
-    if (lockstep && pending_sense != kNone && last_truth_step_ == pending_sense) {
-      acked_step = pending_sense;
-      acked_stamp = pending_stamp;
-      ack(acked_step, acked_stamp, sink.published());
-      pending_sense = kNone;
-    }
+void SimBackend::on_truth_sample(const pf::msg::SimTruth& truth) {
+  if (sink_ == nullptr) {
+    early_.emplace_back(truth);  // before run(): kept for it, a lockstep step waits on each
+    return;
   }
+  on_truth(truth, *sink_);
+  answer_pending_sense();
+}
+
+void SimBackend::on_clock(const pf::msg::LockstepClock& clock) {
+  if (sink_ == nullptr) {
+    early_.emplace_back(clock);
+    return;
+  }
+  if (clock.phase() == pf::msg::PHASE_END) {
+    spdlog::info("lockstep run ended at step {}: {} poses published", clock.step(), sink_->published());
+    dispatch_.finish();
+    return;
+  }
+  if (clock.phase() != pf::msg::PHASE_SENSE || !service::asked(clock, config_.lockstep_node)) return;
+  if (clock.step() == acked_step_) {
+    ack(acked_step_, acked_stamp_, sink_->published());  // the plant re-sent: answer again
+    return;
+  }
+  pending_sense_ = clock.step();
+  pending_stamp_ = clock.stamp_ns();
+  answer_pending_sense();
+}
+
+void SimBackend::answer_pending_sense() {
+  // A sensing phase is answered once this step's truth sample is in, whichever came first.
+  if (pending_sense_ == kNoStep || last_truth_step_ != pending_sense_) return;
+  acked_step_ = pending_sense_;
+  acked_stamp_ = pending_stamp_;
+  ack(acked_step_, acked_stamp_, sink_->published());
+  pending_sense_ = kNoStep;
+}
+
+int SimBackend::run(PoseSink& sink) {
+  dispatch_.run([&] {
+    sink_ = &sink;
+    for (const auto& e : early_) {
+      if (const auto* truth = std::get_if<pf::msg::SimTruth>(&e))
+        on_truth_sample(*truth);
+      else
+        on_clock(std::get<pf::msg::LockstepClock>(e));
+    }
+    early_.clear();
+  });
+  // Every sample is handled on the DDS thread that delivered it; this one waits for the END.
+  while (!dds::StopSignal::requested() && !dispatch_.wait_finished(std::chrono::milliseconds(50))) {
+  }
+  dispatch_.close();  // the sink goes after this returns
   return 0;
 }
 

@@ -4,25 +4,30 @@
 #include <deque>
 #include <optional>
 #include <variant>
+#include <vector>
 
 #include "dds/app.hpp"
 #include "mocap/mocap_backend.hpp"
 #include "mocap/mocap_config.hpp"
 #include "sim/frame_schedule.hpp"
 #include "sim/measurement.hpp"
-#include "support/event_queue.hpp"
 #include "support/fault.hpp"
+#include "support/inline_dispatch.hpp"
 
 namespace pf::mocap {
 
 class SimBackend final : public MocapBackend {
  public:
   SimBackend(dds::Participant& participant, const MocapConfig& config, uint32_t vehicle, uint64_t period_ns);
+  ~SimBackend() override { dispatch_.close(); }
   const char* name() const override { return "sim"; }
   int run(PoseSink& sink) override;
 
  private:
-  using Event = std::variant<pf::msg::SimTruth, pf::msg::LockstepClock>;
+  static constexpr uint64_t kNoStep = UINT64_MAX;
+  void on_truth_sample(const pf::msg::SimTruth& truth);
+  void on_clock(const pf::msg::LockstepClock& clock);
+  void answer_pending_sense();
   void on_truth(const pf::msg::SimTruth& truth, PoseSink& sink);
   void ack(uint64_t step, uint64_t stamp_ns, uint64_t published);
 
@@ -32,7 +37,13 @@ class SimBackend final : public MocapBackend {
   uint64_t latency_steps_ = 0;
   sim::MocapMeasurementModel model_;
   sim::UniformNoise dropout_rng_;
-  service::EventQueue<Event> events_;
+  service::InlineDispatch dispatch_;
+  PoseSink* sink_ = nullptr;                                                    // set while run() runs
+  std::vector<std::variant<pf::msg::SimTruth, pf::msg::LockstepClock>> early_;  // before run()
+  uint64_t pending_sense_ = kNoStep;  // a sensing phase whose truth sample has not arrived yet
+  uint64_t pending_stamp_ = 0;
+  uint64_t acked_step_ = kNoStep;
+  uint64_t acked_stamp_ = 0;
   dds::Reader<pf::msg::SimTruth> truth_reader_;
   dds::Reader<pf::msg::LockstepClock> clock_reader_;
   dds::Writer<pf::msg::LockstepAck> ack_writer_;

@@ -70,6 +70,10 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
     {
       std::lock_guard lock(mutex_);
       latest_command_ = to_command(c);
+      if (run_.active) {
+        advance_lockstep();
+        return;
+      }
     }
     cv_.notify_all();
   };
@@ -84,6 +88,10 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
           std::lock_guard lock(mutex_);
           acks_.record(a.node().to_string(),
                        {a.step(), a.published_count(), a.next_publish_ns(), a.topic().to_string()});
+          if (run_.active) {
+            advance_lockstep();
+            return;
+          }
         }
         cv_.notify_all();
       });
@@ -182,10 +190,7 @@ void PlantNode::publish_clock(uint64_t step, uint8_t phase, const std::vector<st
   clock_msg_.imu_count(imu_published_);
   clock_msg_.command_count(commands_for_steps_);
   clock_msg_.status_count(statuses_published_);
-  {
-    std::lock_guard lock(mutex_);
-    service::set_sensor_counts(clock_msg_, acks_.counts(config_.lockstep_sensors));
-  }
+  service::set_sensor_counts(clock_msg_, acks_.counts(config_.lockstep_sensors));
   clock_writer_.write(clock_msg_);
 }
 
@@ -209,9 +214,8 @@ bool PlantNode::wait_answered(uint64_t step, const std::function<bool()>& answer
   return true;
 }
 
-std::vector<std::string> PlantNode::sensors_to_ask(uint64_t stamp_ns) {
+std::vector<std::string> PlantNode::sensors_to_ask(uint64_t stamp_ns) const {
   if (!config_.lookahead) return config_.lockstep_sensors;
-  std::lock_guard lock(mutex_);
   return acks_.due(config_.lockstep_sensors, stamp_ns);
 }
 
@@ -219,22 +223,6 @@ bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nod
   auto silent = [&] { return acks_.silent(nodes, step); };
   return wait_answered(
       step, [&] { return silent().empty(); }, silent, resend_clock);
-}
-
-PlantNode::ControllerAnswer PlantNode::wait_for_controller(uint64_t step, vehicle::Command* command,
-                                                           bool resend_clock) {
-  const uint64_t stamp = timing_.stamp_ns(step);
-  auto has_command = [&] { return latest_command_ && latest_command_->state_stamp_ns == stamp; };
-  auto acked = [&] { return acks_.answered(service::kControllerPeer, step); };
-  if (!wait_answered(
-          step, [&] { return has_command() || acked(); }, [] { return std::string("the controller"); },
-          resend_clock)) {
-    return ControllerAnswer::Stopped;
-  }
-  std::lock_guard lock(mutex_);
-  if (!has_command()) return ControllerAnswer::NoCommand;
-  *command = *latest_command_;
-  return ControllerAnswer::Command;
 }
 
 void PlantNode::step_vehicle(uint64_t k) {
@@ -274,58 +262,38 @@ int PlantNode::run_lockstep() {
   spdlog::info("lockstep: {} steps of {} ns ({} s simulated)", steps, timing_.attitude_period_ns,
                config_.duration_s);
   const auto wall_start = std::chrono::steady_clock::now();
-  uint64_t last_report = 0;
-  const uint64_t window = config_.end_ack_from.empty() ? 0 : config_.recorder_window_steps;
-  for (uint64_t k = 0; k < steps; ++k) {
-    // Checked as often as the recorder acks its progress, so the window holds at worst that
-    // many steps more than configured, far inside the histories. No clock re-send while waiting
-    // here: nobody lost a clock, and a re-sent CONTROL phase would make the controller publish
-    // its last command twice.
-    if (window > 0 && k > window && k % pf::msg::RECORDER_PROGRESS_EVERY == 0 &&
-        !wait_for_acks(k - window, config_.end_ack_from, false)) {
-      return 0;
-    }
-    const uint64_t stamp = timing_.stamp_ns(k);
-    vehicle_now_ns_.store(stamp);
-    publish_state(k);
-    // At a sensing step the controller, which reads the sensors' acks too, answers as soon as it
-    // holds what they count: sensing and control overlap. At a step no sensor can publish at, the
-    // controller's own copy of the lookahead tells it the same, and it answers the IMU sample.
-    bool clock_sent = true;
-    const std::vector<std::string> asked = sensors_to_ask(stamp);
-    if (!asked.empty()) {
-      ++sense_rounds_;
-      publish_clock(k, pf::msg::PHASE_SENSE, asked);
-      if (!wait_for_acks(k, asked)) return 0;
-    } else if (!config_.lookahead || !imu_sent_) {
-      publish_clock(k, pf::msg::PHASE_CONTROL);
-    } else if (k % pf::msg::RECORDER_PROGRESS_EVERY == 0) {
-      publish_clock(k, pf::msg::PHASE_PROGRESS);
-    } else {
-      clock_sent = false;
-    }
-    vehicle::Command command;
-    const ControllerAnswer answer = wait_for_controller(k, &command, clock_sent);
-    if (answer == ControllerAnswer::Stopped) return 0;
-    if (answer == ControllerAnswer::Command) {
-      ++commands_for_steps_;
-      // The first command the controller sends ready arms the vehicle and is applied at once.
-      if (vehicle_.submit(command, stamp) == vehicle::Verdict::NotArmed && arm_pending_ &&
-          vehicle_.control(vehicle::ControlAction::Arm, kLockstepArmer, stamp).accepted) {
-        arm_pending_ = false;
-        vehicle_.submit(command, stamp);
+  {
+    std::unique_lock lock(mutex_);
+    run_ = LockstepRun{};
+    run_.active = true;
+    run_.steps = steps;
+    run_.window = config_.end_ack_from.empty() ? 0 : config_.recorder_window_steps;
+    run_.progress_at = std::chrono::steady_clock::now();
+    advance_lockstep();
+    const auto timeout = std::chrono::duration<double>(config_.step_timeout_s);
+    while (run_.active) {
+      if (dds::StopSignal::requested()) {
+        run_.active = false;
+        return 0;
       }
+      cv_.wait_for(lock, kResendPeriod, [&] { return !run_.active; });
+      if (!run_.active) break;
+      const auto quiet = std::chrono::steady_clock::now() - run_.progress_at;
+      if (quiet > timeout) {
+        run_.active = false;
+        throw std::runtime_error("lockstep: no answer from " + lockstep_waits_for() + " within " +
+                                 std::to_string(config_.step_timeout_s) + " s");
+      }
+      // Same sample again: a peer that matched late or lost it answers, duplicates are answered
+      // idempotently. Not while the recorder window holds a step back: nobody lost a clock then,
+      // and a re-sent CONTROL phase would make the controller publish its last command twice.
+      if (quiet >= kResendPeriod && run_.in_flight && run_.clock_sent) clock_writer_.write(clock_msg_);
     }
-    step_vehicle(k);
-    const uint64_t second = timing_.stamp_ns(k + 1) / 5'000'000'000ull;
-    if (second != last_report) {
-      last_report = second;
-      spdlog::info("t = {:.0f} s simulated", timing_.time_s(k + 1));
-    }
+    if (run_.error) std::rethrow_exception(run_.error);
+    vehicle_now_ns_.store(timing_.stamp_ns(steps));
+    publish_state(steps);
+    publish_clock(steps, pf::msg::PHASE_END);
   }
-  vehicle_now_ns_.store(timing_.stamp_ns(steps));
-  publish_state(steps);
-  publish_clock(steps, pf::msg::PHASE_END);
   if (!config_.end_ack_from.empty() && !wait_for_acks(steps, config_.end_ack_from)) return 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const auto& plant = vehicle_.plant();
@@ -359,6 +327,100 @@ void PlantNode::report_latency() const {
   std::ofstream out(path);
   out << report.dump() << "\n";
   if (!out) spdlog::warn("cannot write {}", path);
+}
+
+void PlantNode::advance_lockstep() {
+  if (!run_.active) return;
+  try {
+    for (;;) {
+      if (!run_.in_flight) {
+        if (run_.step == run_.steps) {
+          run_.active = false;  // every step flown: the main thread sends the END
+          cv_.notify_all();
+          return;
+        }
+        if (!start_step()) return;
+      }
+      if (!step_answered()) return;
+      finish_step();
+    }
+  } catch (...) {
+    run_.error = std::current_exception();
+    run_.active = false;
+    cv_.notify_all();
+  }
+}
+
+bool PlantNode::start_step() {
+  const uint64_t k = run_.step;
+  // Checked as often as the recorder acks its progress, so the window holds at worst that many
+  // steps more than configured, far inside the histories.
+  if (run_.window > 0 && k > run_.window && k % pf::msg::RECORDER_PROGRESS_EVERY == 0 &&
+      !acks_.silent(config_.end_ack_from, k - run_.window).empty()) {
+    return false;
+  }
+  const uint64_t stamp = timing_.stamp_ns(k);
+  vehicle_now_ns_.store(stamp);
+  publish_state(k);
+  // At a sensing step the controller, which reads the sensors' acks too, answers as soon as it
+  // holds what they count: sensing and control overlap. At a step no sensor can publish at, the
+  // controller's own copy of the lookahead tells it the same, and it answers the IMU sample.
+  run_.asked = sensors_to_ask(stamp);
+  run_.clock_sent = true;
+  if (!run_.asked.empty()) {
+    ++sense_rounds_;
+    publish_clock(k, pf::msg::PHASE_SENSE, run_.asked);
+  } else if (!config_.lookahead || !imu_sent_) {
+    publish_clock(k, pf::msg::PHASE_CONTROL);
+  } else if (k % pf::msg::RECORDER_PROGRESS_EVERY == 0) {
+    publish_clock(k, pf::msg::PHASE_PROGRESS);
+  } else {
+    run_.clock_sent = false;
+  }
+  run_.in_flight = true;
+  run_.progress_at = std::chrono::steady_clock::now();
+  return true;
+}
+
+bool PlantNode::step_answered() const {
+  const uint64_t k = run_.step;
+  if (!run_.asked.empty() && !acks_.silent(run_.asked, k).empty()) return false;
+  const bool has_command = latest_command_ && latest_command_->state_stamp_ns == timing_.stamp_ns(k);
+  return has_command || acks_.answered(service::kControllerPeer, k);
+}
+
+void PlantNode::finish_step() {
+  const uint64_t k = run_.step;
+  const uint64_t stamp = timing_.stamp_ns(k);
+  if (latest_command_ && latest_command_->state_stamp_ns == stamp) {
+    ++commands_for_steps_;
+    const vehicle::Command command = *latest_command_;
+    // The first command the controller sends ready arms the vehicle and is applied at once.
+    if (vehicle_.submit(command, stamp) == vehicle::Verdict::NotArmed && arm_pending_ &&
+        vehicle_.control(vehicle::ControlAction::Arm, kLockstepArmer, stamp).accepted) {
+      arm_pending_ = false;
+      vehicle_.submit(command, stamp);
+    }
+  }
+  step_vehicle(k);
+  const uint64_t second = timing_.stamp_ns(k + 1) / 5'000'000'000ull;
+  if (second != run_.last_report) {
+    run_.last_report = second;
+    spdlog::info("t = {:.0f} s simulated", timing_.time_s(k + 1));
+  }
+  run_.in_flight = false;
+  ++run_.step;
+  run_.progress_at = std::chrono::steady_clock::now();
+}
+
+std::string PlantNode::lockstep_waits_for() const {
+  const uint64_t k = run_.step;
+  if (!run_.in_flight)
+    return acks_.silent(config_.end_ack_from, k - run_.window) + " for step " +
+           std::to_string(k - run_.window);
+  std::string who = run_.asked.empty() ? std::string() : acks_.silent(run_.asked, k);
+  if (!step_answered() && who.empty()) who = "the controller";
+  return who + " for step " + std::to_string(k);
 }
 
 int PlantNode::run_realtime() {

@@ -3,7 +3,9 @@
 // commands and ARM/DISARM/KILL go through the vehicle base's checks, the plant publishes what a
 // drone bridge would (IMU, vehicle status) plus the truth, and in lockstep it is the clock.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -27,13 +29,12 @@ class PlantNode {
   int run();
 
  private:
-  enum class ControllerAnswer { Command, NoCommand, Stopped };
-
   int run_lockstep();
   int run_realtime();
   void publish_state(uint64_t step);
   void publish_status(uint64_t now_ns, bool force);
   Eigen::Vector3d specific_force_body(uint64_t step, const sim::RigidBodyState& state);
+  // With mutex_ held.
   void publish_clock(uint64_t step, uint8_t phase, const std::vector<std::string>& asked = {});
   // One step of the vehicle over its period: staleness timer, physics, divergence, touchdowns.
   void step_vehicle(uint64_t step);
@@ -44,12 +45,34 @@ class PlantNode {
   bool wait_answered(uint64_t step, const std::function<bool()>& answered,
                      const std::function<std::string()>& who, bool resend_clock = true);
   // The sensors that may publish at this step (all without lookahead): they get a sensing round.
-  std::vector<std::string> sensors_to_ask(uint64_t stamp_ns);
+  // With mutex_ held.
+  std::vector<std::string> sensors_to_ask(uint64_t stamp_ns) const;
   bool wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock = true);
-  // The controller answers each CONTROL phase with the command of that step, or (when it has
-  // none, e.g. its IMU input is gone) with an ack.
-  // resend_clock: this step has a clock sample to repeat while waiting.
-  ControllerAnswer wait_for_controller(uint64_t step, vehicle::Command* command, bool resend_clock);
+
+  // Lockstep: the run in flight. Whichever thread brings the last answer a step waits for (a DDS
+  // thread, with the command or an ack) flies that step and sends the next one out. Handing it
+  // to the main thread instead cost a context switch and a futex pair per step on the critical
+  // path. The main thread only re-sends a clock nobody answers and enforces the step timeout.
+  struct LockstepRun {
+    bool active = false;
+    uint64_t steps = 0;
+    uint64_t window = 0;     // recorder window in steps, 0 without a recorder to wait for
+    uint64_t step = 0;       // in flight, or the next to go out
+    bool in_flight = false;  // its state (and clock, if any) is out, its answers awaited
+    bool clock_sent = false;
+    std::vector<std::string> asked;  // the sensors asked at this step
+    std::chrono::steady_clock::time_point progress_at;
+    uint64_t last_report = 0;
+    std::exception_ptr error;  // thrown on a DDS thread, rethrown by run_lockstep
+  };
+  // All with mutex_ held. advance_lockstep goes as far as the answers in allow and never throws.
+  void advance_lockstep();
+  bool start_step();  // false while the recorder window holds the step back
+  bool step_answered() const;
+  // The controller answers each step with its command, or (when it has none, e.g. its IMU input
+  // is gone) with an ack; the command goes to the vehicle, then the vehicle flies the step.
+  void finish_step();
+  std::string lockstep_waits_for() const;  // who and which step, for the timeout's message
 
   PlantConfig config_;
   dds::CommonOptions common_;
@@ -78,6 +101,7 @@ class PlantNode {
   std::optional<vehicle::Command> latest_command_;  // lockstep: handed to the vehicle by the loop
   lockstep::AckLedger acks_;
   uint64_t sense_rounds_ = 0;
+  LockstepRun run_;
 
   // Realtime: IMU published -> command received, as this vehicle sees it.
   sim::CommandLatency latency_;

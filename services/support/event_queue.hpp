@@ -1,6 +1,8 @@
 #pragma once
-// DDS delivers samples on its own threads; every service moves them onto its main thread through
-// this queue, so service logic is single-threaded and processes events in one well-defined order.
+// DDS delivers samples on its own threads; a service whose handlers may block or take long moves
+// them onto its main thread through this queue, so its logic is single-threaded and processes
+// events in one well-defined order. The lockstep critical path (controller, sim mocap) handles
+// them where they arrive instead: see InlineDispatch.
 #include <chrono>
 #include <condition_variable>
 #include <deque>
