@@ -479,7 +479,16 @@ TEST(LabNetwork, SecureAcrossHostsARogueHostHearsNothingAndKillsNothing) {
     ASSERT_NE(status_csv.integer(i, arming), pf::msg::ARMING_KILLED) << "row " << i;
   }
   const auto control_csv = pf::report::CsvTable::load((log / "pf_vehicle_control.csv").string());
-  EXPECT_EQ(control_csv.rows(), 1u) << "only the launcher's ARM was recorded";
+  // Only the launcher's ARM: one request, which it repeats (same seq) until the controller flies,
+  // so a loaded machine records it more than once (6 rows seen in a suite run).
+  ASSERT_GE(control_csv.rows(), 1u) << "the launcher's ARM was not recorded";
+  const auto action = control_csv.column("action"), control_seq = control_csv.column("seq"),
+             control_sender = control_csv.column("sender");
+  for (std::size_t i = 0; i < control_csv.rows(); ++i) {
+    EXPECT_EQ(control_csv.integer(i, action), pf::msg::CONTROL_ARM) << "row " << i;
+    EXPECT_EQ(control_csv.integer(i, control_seq), control_csv.integer(0, control_seq)) << "row " << i;
+    EXPECT_EQ(control_csv.text(i, control_sender), "pf-launch") << "row " << i;
+  }
   const Hover h = analyse(log);
   ASSERT_GT(h.samples, 1000u) << "the secure recorder on the ground station heard the vehicle's truth";
   EXPECT_LT(h.settled_p95_m, kHoverLimitM);
