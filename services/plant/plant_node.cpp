@@ -117,19 +117,8 @@ void PlantNode::on_control(const pf::msg::VehicleControl& c) {
 void PlantNode::publish_state(uint64_t step) {
   const uint64_t stamp = timing_.stamp_ns(step);
   const sim::RigidBodyState& state = vehicle_.plant().state();
-  const sim::ActuatorInput& applied = vehicle_.plant().applied();
-  pf::msg::SimTruth truth;
-  truth.vehicle_id(common_.vehicle);
-  truth.stamp_ns(stamp);
-  truth.step(step);
-  truth.position(service::to_array(state.position));
-  truth.velocity(service::to_array(state.velocity));
-  truth.orientation(service::to_array(state.orientation));
-  truth.omega_body(service::to_array(state.omega_body));
-  truth.thrust(applied.thrust);
-  truth.torque_body(service::to_array(applied.torque_body));
-  truth_writer_.write(truth);
-
+  // The IMU first: the controller's answer to it is the step's critical path, the truth only
+  // feeds the recorder and a mocap frame.
   imu_sent_ = false;
   if (fault_.active(stamp)) {
     if (!imu_fault_logged_)
@@ -149,6 +138,19 @@ void PlantNode::publish_state(uint64_t step) {
     imu_sent_ = imu_writer_.write(imu);
     if (imu_sent_) ++imu_published_;
   }
+
+  const sim::ActuatorInput& applied = vehicle_.plant().applied();
+  pf::msg::SimTruth truth;
+  truth.vehicle_id(common_.vehicle);
+  truth.stamp_ns(stamp);
+  truth.step(step);
+  truth.position(service::to_array(state.position));
+  truth.velocity(service::to_array(state.velocity));
+  truth.orientation(service::to_array(state.orientation));
+  truth.omega_body(service::to_array(state.omega_body));
+  truth.thrust(applied.thrust);
+  truth.torque_body(service::to_array(applied.torque_body));
+  truth_writer_.write(truth);
   publish_status(stamp, false);
 }
 
