@@ -24,7 +24,12 @@ SetpointNode::SetpointNode(dds::Participant& participant, uint32_t vehicle, Setp
     ack_writer_ = participant.make_writer<pf::msg::LockstepAckPubSubType>(dds::kLockstepAck);
     clock_reader_ = participant.make_reader<pf::msg::LockstepClockPubSubType>(
         dds::kLockstepClock, [this](const pf::msg::LockstepClock& c) {
-          if (c.vehicle_id() == vehicle_) clocks_.push(c);
+          // Only the clocks this node answers wake its thread: at 4 kHz with a mocap asked every
+          // step, the others would each cost a wake-up and a context switch for nothing.
+          if (c.vehicle_id() != vehicle_) return;
+          if (c.phase() == pf::msg::PHASE_END ||
+              (c.phase() == pf::msg::PHASE_SENSE && service::asked(c, config_.lockstep_node)))
+            clocks_.push(c);
         });
   }
 }
