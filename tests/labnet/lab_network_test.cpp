@@ -27,6 +27,7 @@
 
 #include "csv_table.hpp"
 #include "lab_harness.hpp"
+#include "launcher_arm_rows.hpp"
 #include "passiflightPubSubTypes.h"
 #include "realtime_stack.hpp"
 #include "test_files.hpp"
@@ -478,17 +479,7 @@ TEST(LabNetwork, SecureAcrossHostsARogueHostHearsNothingAndKillsNothing) {
   for (std::size_t i = 0; i < status_csv.rows(); ++i) {
     ASSERT_NE(status_csv.integer(i, arming), pf::msg::ARMING_KILLED) << "row " << i;
   }
-  const auto control_csv = pf::report::CsvTable::load((log / "pf_vehicle_control.csv").string());
-  // Only the launcher's ARM: one request, which it repeats (same seq) until the controller flies,
-  // so a loaded machine records it more than once (6 rows seen in a suite run).
-  ASSERT_GE(control_csv.rows(), 1u) << "the launcher's ARM was not recorded";
-  const auto action = control_csv.column("action"), control_seq = control_csv.column("seq"),
-             control_sender = control_csv.column("sender");
-  for (std::size_t i = 0; i < control_csv.rows(); ++i) {
-    EXPECT_EQ(control_csv.integer(i, action), pf::msg::CONTROL_ARM) << "row " << i;
-    EXPECT_EQ(control_csv.integer(i, control_seq), control_csv.integer(0, control_seq)) << "row " << i;
-    EXPECT_EQ(control_csv.text(i, control_sender), "pf-launch") << "row " << i;
-  }
+  expect_only_the_launchers_arm(pf::report::CsvTable::load((log / "pf_vehicle_control.csv").string()));
   const Hover h = analyse(log);
   ASSERT_GT(h.samples, 1000u) << "the secure recorder on the ground station heard the vehicle's truth";
   EXPECT_LT(h.settled_p95_m, kHoverLimitM);

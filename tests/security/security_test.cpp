@@ -17,6 +17,7 @@
 #include "csv_table.hpp"
 #include "dds/participant.hpp"
 #include "dds/topics.hpp"
+#include "launcher_arm_rows.hpp"
 #include "passiflightPubSubTypes.h"
 #include "realtime_stack.hpp"
 #include "test_files.hpp"
@@ -124,18 +125,8 @@ TEST(Security, SecureHoverIgnoresRoguesAndCommandersWithoutPermission) {
     ASSERT_EQ(status_csv.text(i, sender).find("vehicle-ctl"), std::string::npos)
         << "row " << i << ": a control from " << status_csv.text(i, sender);
   }
-  const auto control_csv =
-      pf::report::CsvTable::load((dir / "run" / "logger" / "pf_vehicle_control.csv").string());
-  // Only the launcher's ARM: one request, which it repeats (same seq) until the controller flies,
-  // so a loaded machine records it more than once.
-  ASSERT_GE(control_csv.rows(), 1u) << "the launcher's ARM was not recorded";
-  const auto action = control_csv.column("action"), seq = control_csv.column("seq"),
-             control_sender = control_csv.column("sender");
-  for (std::size_t i = 0; i < control_csv.rows(); ++i) {
-    EXPECT_EQ(control_csv.integer(i, action), pf::msg::CONTROL_ARM) << "row " << i;
-    EXPECT_EQ(control_csv.integer(i, seq), control_csv.integer(0, seq)) << "row " << i;
-    EXPECT_EQ(control_csv.text(i, control_sender), "pf-launch") << "row " << i;
-  }
+  expect_only_the_launchers_arm(
+      pf::report::CsvTable::load((dir / "run" / "logger" / "pf_vehicle_control.csv").string()));
   const auto truth = pf::report::CsvTable::load((dir / "run" / "logger" / "pf_sim_truth.csv").string());
   ASSERT_GT(truth.rows(), 1000u);
   EXPECT_NEAR(truth.number(truth.rows() - 1, truth.column("position_z")), 1.0, 0.1)
