@@ -16,6 +16,17 @@ constexpr auto kProgressPeriod = std::chrono::seconds(1);
 // controller, recorder) before sending: the topic is volatile, so a reader that matches later
 // never sees the sample. Re-sending (below) covers one that takes longer still.
 constexpr milliseconds kMatchSettle{250};
+
+// Readers keep matching for a while after the first (with DDS-Security each one after its own
+// handshake): wait until none has matched for kMatchSettle, or the deadline. Returns how many.
+int settle_control_readers(const VehicleLink& link, Clock::time_point deadline) {
+  int matched = link.control_readers();
+  while (Clock::now() < deadline &&
+         link.wait_control_readers(matched + 1, std::min(deadline, Clock::now() + kMatchSettle))) {
+    matched = link.control_readers();
+  }
+  return link.control_readers();
+}
 // KILL and ARM are repeated often while unanswered: a KILL must land even if the vehicle's reader
 // matched late, and an ARM must reach a controller whose reader did.
 constexpr milliseconds kFastResend{200};
@@ -91,12 +102,11 @@ ControlReport control(Action action, const Options& o) {
 
   const auto deadline = Clock::now() + seconds(o.timeout_s);
   report.reader_matched = link.wait_control_readers(1, deadline);
-  if (report.reader_matched && action != Action::Kill) {
-    link.wait_control_readers(2, std::min(deadline, Clock::now() + kMatchSettle));
-  }
+  if (report.reader_matched && action != Action::Kill) settle_control_readers(link, deadline);
   const VehicleLink::Snapshot before = link.snapshot();
   const Judge judge(action, before.vehicle);
   report.latest = before.vehicle;
+  int readers_sent_to = link.control_readers();
   report.sent = link.send(action, o.sender, true);
   const auto sent_at = Clock::now();
   const auto resend = action == Action::Disarm ? kResend : action == Action::Kill ? kKillResend : kFastResend;
@@ -129,14 +139,20 @@ ControlReport control(Action action, const Options& o) {
       break;
     }
     if (now >= end) break;
-    if (now >= next_send) {
-      // The same request again (same seq): ARM, DISARM and KILL are idempotent for the vehicle
-      // and the controller, and a reader that matched after the first send gets it now.
+    // The same request again (same seq): ARM, DISARM and KILL are idempotent for the vehicle and
+    // the controller, and a reader that matched after the last send (the volatile topic gave it
+    // nothing) gets it now: at once, not only at the next re-send.
+    if (now >= next_send || link.control_readers() > readers_sent_to) {
+      readers_sent_to = link.control_readers();
       report.sent = link.send(action, o.sender, false) || report.sent;
-      next_send += resend;
+      next_send = now + resend;
     }
     link.wait_update(snap.updates, std::min(end, next_send));
   }
+  // Answered already: a reader that matched since the last send (a recorder) still gets the
+  // request, so the recording holds what the vehicle obeyed.
+  if (report.sent && action != Action::Kill && link.control_readers() > readers_sent_to)
+    link.send(action, o.sender, false);
   return report;
 }
 
