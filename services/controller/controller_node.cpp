@@ -431,8 +431,7 @@ void ControllerNode::on_sample(const pf::msg::LockstepClock& clock, uint64_t) {
 int ControllerNode::run() {
   if (!lockstep_) return run_realtime_watchdog();
   // Every sample is handled where it arrives; this thread only waits for the END.
-  while (!dds::StopSignal::requested() && !dispatch_.wait_finished(std::chrono::milliseconds(50))) {
-  }
+  dispatch_.wait_until_finished([] { return dds::StopSignal::requested(); });
   return 0;
 }
 

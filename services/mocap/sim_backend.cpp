@@ -143,8 +143,7 @@ int SimBackend::run(PoseSink& sink) {
     early_.clear();
   });
   // Every sample is handled on the DDS thread that delivered it; this one waits for the END.
-  while (!dds::StopSignal::requested() && !dispatch_.wait_finished(std::chrono::milliseconds(50))) {
-  }
+  dispatch_.wait_until_finished([] { return dds::StopSignal::requested(); });
   dispatch_.close();  // the sink goes after this returns
   return 0;
 }

@@ -384,17 +384,20 @@ bool PlantNode::start_step() {
   return true;
 }
 
+bool PlantNode::command_answers_step() const {
+  return latest_command_ && latest_command_->state_stamp_ns == timing_.stamp_ns(run_.step);
+}
+
 bool PlantNode::step_answered() const {
   const uint64_t k = run_.step;
   if (!run_.asked.empty() && !acks_.silent(run_.asked, k).empty()) return false;
-  const bool has_command = latest_command_ && latest_command_->state_stamp_ns == timing_.stamp_ns(k);
-  return has_command || acks_.answered(service::kControllerPeer, k);
+  return command_answers_step() || acks_.answered(service::kControllerPeer, k);
 }
 
 void PlantNode::finish_step() {
   const uint64_t k = run_.step;
   const uint64_t stamp = timing_.stamp_ns(k);
-  if (latest_command_ && latest_command_->state_stamp_ns == stamp) {
+  if (command_answers_step()) {
     ++commands_for_steps_;
     const vehicle::Command command = *latest_command_;
     // The first command the controller sends ready arms the vehicle and is applied at once.

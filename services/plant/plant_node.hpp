@@ -67,7 +67,8 @@ class PlantNode {
   };
   // All with mutex_ held. advance_lockstep goes as far as the answers in allow and never throws.
   void advance_lockstep();
-  bool start_step();  // false while the recorder window holds the step back
+  bool start_step();                  // false while the recorder window holds the step back
+  bool command_answers_step() const;  // the controller's latest command is for the step in flight
   bool step_answered() const;
   // The controller answers each step with its command, or (when it has none, e.g. its IMU input
   // is gone) with an ack; the command goes to the vehicle, then the vehicle flies the step.

@@ -37,6 +37,14 @@ class InlineDispatch {
     finish();
   }
 
+  // Waits for finish() or for stop_requested() to turn true (looked at every 50 ms): a service's
+  // main thread while its handlers run on the DDS threads.
+  template <class StopRequested>
+  void wait_until_finished(StopRequested&& stop_requested) {
+    while (!stop_requested() && !wait_finished(std::chrono::milliseconds(50))) {
+    }
+  }
+
   // Waits up to `timeout` for finish(); true once finished.
   bool wait_finished(std::chrono::steady_clock::duration timeout) {
     std::unique_lock lock(mutex_);
