@@ -1,5 +1,7 @@
 #include "lockstep/ack_ledger.hpp"
 
+#include <algorithm>
+
 namespace pf::lockstep {
 
 void AckLedger::record(const std::string& node, const Answer& answer) {
@@ -18,6 +20,39 @@ std::vector<std::string> AckLedger::due(const std::vector<std::string>& sensors,
     if (it == answers_.end() || it->second.next_publish_ns <= stamp_ns) out.push_back(s);
   }
   return out;
+}
+
+std::vector<std::string> AckLedger::to_ask(const std::vector<std::string>& sensors, uint64_t stamp_ns) const {
+  std::vector<std::string> out = due(sensors, stamp_ns);
+  std::erase_if(out, [this](const std::string& s) { return volunteers(s); });
+  return out;
+}
+
+std::string AckLedger::awaited_volunteers(const std::vector<std::string>& sensors, uint64_t step,
+                                          uint64_t stamp_ns) const {
+  std::string list;
+  for (const auto& s : sensors) {
+    auto it = answers_.find(s);
+    if (it == answers_.end() || !it->second.volunteers) continue;
+    if (it->second.step >= step || it->second.next_publish_ns > stamp_ns) continue;
+    list += (list.empty() ? "" : ", ") + s;
+  }
+  return list;
+}
+
+bool AckLedger::volunteers(const std::string& node) const {
+  auto it = answers_.find(node);
+  return it != answers_.end() && it->second.volunteers;
+}
+
+std::optional<std::vector<SensorCount>> AckLedger::with_volunteers(std::vector<SensorCount> counts,
+                                                                   const std::vector<std::string>& sensors,
+                                                                   uint64_t step, uint64_t stamp_ns) const {
+  if (!awaited_volunteers(sensors, step, stamp_ns).empty()) return std::nullopt;
+  for (auto& c : counts) {
+    if (volunteers(c.name)) c = count(c.name);
+  }
+  return counts;
 }
 
 std::string AckLedger::silent(const std::vector<std::string>& nodes, uint64_t step) const {

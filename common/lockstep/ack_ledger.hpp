@@ -4,6 +4,7 @@
 // and its tests feed it.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,8 @@ class AckLedger {
     uint64_t step = 0;
     uint64_t published = 0;
     uint64_t next_publish_ns = 0;
-    std::string topic;  // a sensor's: what it publishes on
+    std::string topic;        // a sensor's: what it publishes on
+    bool volunteers = false;  // acks the steps its lookahead names unasked
   };
 
   // Keeps the newest step's answer; a re-sent older one changes nothing.
@@ -26,8 +28,21 @@ class AckLedger {
   // Whether step `stamp_ns` needs a sensing round: some listed sensor has never answered, or may
   // publish at or before that time.
   bool sense_due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const;
-  // The listed sensors that may publish at stamp_ns (or never answered): the ones to ask.
+  // The listed sensors that may publish at stamp_ns (or never answered).
   std::vector<std::string> due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const;
+  // Those of them that wait to be asked: every due one but the volunteers.
+  std::vector<std::string> to_ask(const std::vector<std::string>& sensors, uint64_t stamp_ns) const;
+  // The listed volunteers that may publish at stamp_ns and have not acked `step` yet,
+  // comma-separated ("" when none). A copy of the answers that is behind only names more.
+  std::string awaited_volunteers(const std::vector<std::string>& sensors, uint64_t step,
+                                 uint64_t stamp_ns) const;
+  bool volunteers(const std::string& node) const;
+  // `counts` with each volunteer's entry taken from its answers:
+  // its ack of `step` where it may publish at stamp_ns, else its last (nothing since). Empty while
+  // a volunteer's ack of `step` is still to come.
+  std::optional<std::vector<SensorCount>> with_volunteers(std::vector<SensorCount> counts,
+                                                          const std::vector<std::string>& sensors,
+                                                          uint64_t step, uint64_t stamp_ns) const;
   // The listed nodes that have not answered `step` yet, comma-separated ("" when all have).
   std::string silent(const std::vector<std::string>& nodes, uint64_t step) const;
   bool answered(const std::string& node, uint64_t step) const;

@@ -274,30 +274,41 @@ bool ControllerNode::try_answer_control() {
       }
     }
   }
-  if (!inputs_held(counts, clock.imu_count())) return false;
   const uint64_t step = clock.step(), now = clock.stamp_ns();
+  if (lockstep_sensors_) {
+    // A volunteer is not asked: its ack of this step, where its lookahead names it, counts.
+    auto with_volunteers = sensor_acks_.with_volunteers(std::move(counts), *lockstep_sensors_, step, now);
+    if (!with_volunteers) return false;
+    counts = std::move(*with_volunteers);
+  }
+  if (!inputs_held(counts, clock.imu_count())) return false;
   pending_control_.reset();
   answer_step(step, now);
   return true;
 }
 
 bool ControllerNode::try_answer_quiet() {
-  // A step without a clock: the plant's lookahead found no sensor that can publish at it. The
-  // sensors' acks are here too, so the same judgement can be made here; where this copy of them
-  // is behind, it errs towards "a sensor may publish" and waits for the clock or the next ack.
+  // A step without a clock: the plant's lookahead found no sensor to ask at it (a volunteer acks
+  // unasked). The sensors' acks are here too, so the same judgement can be made here; where this
+  // copy of them is behind, it errs towards "a sensor may publish" and waits for the clock or the
+  // next ack.
   if (!lockstep_sensors_ || pending_imu_.empty()) return false;
   while (!pending_imu_.empty() && last_answered_step_ && pending_imu_.front().seq() <= *last_answered_step_)
     pending_imu_.pop_front();
   if (pending_imu_.empty()) return false;
   const pf::msg::ImuState& imu = pending_imu_.front();
+  const uint64_t step = imu.seq(), stamp = imu.stamp_ns();
   for (const auto& sensor : *lockstep_sensors_) {
     // An ack of this very step can overtake the IMU sample: then the step is a sensing step and
     // its clock is on the way. The judgement below is about the acks of earlier steps only.
-    if (sensor_acks_.answered(sensor, imu.seq())) return false;
+    // Not a volunteer's: it acks unasked, and no clock follows.
+    if (!sensor_acks_.volunteers(sensor) && sensor_acks_.answered(sensor, step)) return false;
   }
-  if (sensor_acks_.sense_due(*lockstep_sensors_, imu.stamp_ns())) return false;
-  if (!inputs_held(sensor_acks_.counts(*lockstep_sensors_), 0)) return false;
-  answer_step(imu.seq(), imu.stamp_ns());
+  if (!sensor_acks_.to_ask(*lockstep_sensors_, stamp).empty()) return false;
+  const auto counts =
+      sensor_acks_.with_volunteers(sensor_acks_.counts(*lockstep_sensors_), *lockstep_sensors_, step, stamp);
+  if (!counts || !inputs_held(*counts, 0)) return false;
+  answer_step(step, stamp);
   return true;
 }
 
@@ -395,8 +406,8 @@ void ControllerNode::on_sample(const pf::msg::VehicleControl& c, uint64_t now_ns
 }
 
 void ControllerNode::on_sample(const pf::msg::LockstepAck& a, uint64_t) {
-  sensor_acks_.record(a.node().to_string(),
-                      {a.step(), a.published_count(), a.next_publish_ns(), a.topic().to_string()});
+  sensor_acks_.record(a.node().to_string(), {a.step(), a.published_count(), a.next_publish_ns(),
+                                             a.topic().to_string(), a.volunteers()});
 }
 
 void ControllerNode::on_sample(const pf::msg::LockstepClock& clock, uint64_t) {

@@ -166,6 +166,7 @@ void visit_fields(const pf::msg::LockstepAck& m, V& v) {
   v("published_count", m.published_count());
   v("topic", m.topic());
   v("next_publish_ns", m.next_publish_ns());
+  v("volunteers", m.volunteers());
 }
 
 }  // namespace pf::logger

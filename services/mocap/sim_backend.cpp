@@ -44,8 +44,21 @@ void SimBackend::ack(uint64_t step, uint64_t stamp_ns, uint64_t published) {
   // A pose goes out when the truth of a frame time arrives latency_s later (on_truth): the next
   // one, whatever dropouts and faults make of it, no earlier than the next such arrival.
   const uint64_t latency_ns = static_cast<uint64_t>(std::llround(config_.sim.latency_s * 1e9));
-  service::send_ack(ack_writer_, vehicle_, config_.lockstep_node, step, published,
-                    lockstep::next_on_grid(stamp_ns, period_ns_, latency_ns), dds::kMocapPose);
+  declared_next_ns_ = lockstep::next_on_grid(stamp_ns, period_ns_, latency_ns);
+  service::send_ack(ack_writer_, vehicle_, config_.lockstep_node, step, published, declared_next_ns_,
+                    dds::kMocapPose, lookahead_);
+}
+
+void SimBackend::volunteer(const pf::msg::SimTruth& truth) {
+  // Every step the last ack named as one it may publish at is acked unasked once its truth is
+  // in: the plant then sends no sensing phase for it. Only after a first (asked) ack, so the
+  // plant knows, and only with lookahead: without it every step has a clock that asks.
+  if (!lookahead_ || acked_step_ == kNoStep || acked_step_ == truth.step() ||
+      truth.stamp_ns() < declared_next_ns_)
+    return;
+  acked_step_ = truth.step();
+  acked_stamp_ = truth.stamp_ns();
+  ack(acked_step_, acked_stamp_, sink_->published());
 }
 
 void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
@@ -100,6 +113,7 @@ void SimBackend::on_truth_sample(const pf::msg::SimTruth& truth) {
   }
   on_truth(truth, *sink_);
   answer_pending_sense();
+  volunteer(truth);
 }
 
 void SimBackend::on_clock(const pf::msg::LockstepClock& clock) {
@@ -107,6 +121,7 @@ void SimBackend::on_clock(const pf::msg::LockstepClock& clock) {
     early_.emplace_back(clock);
     return;
   }
+  lookahead_ = clock.lookahead();
   if (clock.phase() == pf::msg::PHASE_END) {
     spdlog::info("lockstep run ended at step {}: {} poses published", clock.step(), sink_->published());
     dispatch_.finish();

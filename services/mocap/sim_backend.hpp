@@ -28,6 +28,7 @@ class SimBackend final : public MocapBackend {
   void on_truth_sample(const pf::msg::SimTruth& truth);
   void on_clock(const pf::msg::LockstepClock& clock);
   void answer_pending_sense();
+  void volunteer(const pf::msg::SimTruth& truth);
   void on_truth(const pf::msg::SimTruth& truth, PoseSink& sink);
   void ack(uint64_t step, uint64_t stamp_ns, uint64_t published);
 
@@ -44,6 +45,8 @@ class SimBackend final : public MocapBackend {
   uint64_t pending_stamp_ = 0;
   uint64_t acked_step_ = kNoStep;
   uint64_t acked_stamp_ = 0;
+  uint64_t declared_next_ns_ = 0;  // the lookahead of the last ack
+  bool lookahead_ = false;         // as the last clock said: then this sensor volunteers
   dds::Reader<pf::msg::SimTruth> truth_reader_;
   dds::Reader<pf::msg::LockstepClock> clock_reader_;
   dds::Writer<pf::msg::LockstepAck> ack_writer_;

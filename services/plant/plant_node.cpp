@@ -86,8 +86,8 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
         if (a.vehicle_id() != common_.vehicle) return;
         {
           std::lock_guard lock(mutex_);
-          acks_.record(a.node().to_string(),
-                       {a.step(), a.published_count(), a.next_publish_ns(), a.topic().to_string()});
+          acks_.record(a.node().to_string(), {a.step(), a.published_count(), a.next_publish_ns(),
+                                              a.topic().to_string(), a.volunteers()});
           if (run_.active) {
             advance_lockstep();
             return;
@@ -218,7 +218,7 @@ bool PlantNode::wait_answered(uint64_t step, const std::function<bool()>& answer
 
 std::vector<std::string> PlantNode::sensors_to_ask(uint64_t stamp_ns) const {
   if (!config_.lookahead) return config_.lockstep_sensors;
-  return acks_.due(config_.lockstep_sensors, stamp_ns);
+  return acks_.to_ask(config_.lockstep_sensors, stamp_ns);
 }
 
 bool PlantNode::wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock) {
@@ -299,11 +299,19 @@ int PlantNode::run_lockstep() {
   if (!config_.end_ack_from.empty() && !wait_for_acks(steps, config_.end_ack_from)) return 0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const auto& plant = vehicle_.plant();
+  auto mean_us = [](std::chrono::nanoseconds total, uint64_t count) {
+    return count > 0 ? std::chrono::duration<double, std::micro>(total).count() / static_cast<double>(count)
+                     : 0.0;
+  };
   spdlog::info(
       "lockstep run finished: {} steps, {:.3f} s wall ({:.1f}x real time), {:.1f} us per step, {} sensing "
-      "rounds; {} touchdown(s), hardest {:.3f} m/s",
+      "rounds ({} of them asked for by a clock, the others volunteered); a step with a sensing round took "
+      "{:.1f} us, one without {:.1f} us (from state out to the step's last answer); {} touchdown(s), "
+      "hardest {:.3f} m/s",
       steps, wall, config_.duration_s / wall, steps > 0 ? wall * 1e6 / static_cast<double>(steps) : 0.0,
-      sense_rounds_, plant.touchdowns(), plant.max_touchdown_speed_mps());
+      run_.sensing_steps, sense_rounds_, mean_us(run_.sensing_wall, run_.sensing_steps),
+      mean_us(run_.control_wall, steps - run_.sensing_steps), plant.touchdowns(),
+      plant.max_touchdown_speed_mps());
   health_.set(pf::msg::HEALTH_STOPPING, "run finished");
   return 0;
 }
@@ -363,11 +371,13 @@ bool PlantNode::start_step() {
   }
   const uint64_t stamp = timing_.stamp_ns(k);
   vehicle_now_ns_.store(stamp);
+  const auto started = std::chrono::steady_clock::now();
   publish_state(k);
   // At a sensing step the controller, which reads the sensors' acks too, answers as soon as it
   // holds what they count: sensing and control overlap. At a step no sensor can publish at, the
   // controller's own copy of the lookahead tells it the same, and it answers the IMU sample.
   run_.asked = sensors_to_ask(stamp);
+  run_.sensing = !run_.asked.empty() || !awaited_volunteers().empty();
   run_.clock_sent = true;
   if (!run_.asked.empty()) {
     ++sense_rounds_;
@@ -381,6 +391,7 @@ bool PlantNode::start_step() {
   }
   run_.in_flight = true;
   run_.progress_at = std::chrono::steady_clock::now();
+  run_.started_at = started;
   return true;
 }
 
@@ -391,7 +402,15 @@ bool PlantNode::command_answers_step() const {
 bool PlantNode::step_answered() const {
   const uint64_t k = run_.step;
   if (!run_.asked.empty() && !acks_.silent(run_.asked, k).empty()) return false;
+  // A volunteer's ack keeps this copy of its lookahead and count current for the next clocks;
+  // it went out before the pose the command answers, so it rarely keeps the step waiting.
+  if (!awaited_volunteers().empty()) return false;
   return command_answers_step() || acks_.answered(service::kControllerPeer, k);
+}
+
+std::string PlantNode::awaited_volunteers() const {
+  if (!config_.lookahead) return {};
+  return acks_.awaited_volunteers(config_.lockstep_sensors, run_.step, timing_.stamp_ns(run_.step));
 }
 
 void PlantNode::finish_step() {
@@ -416,6 +435,12 @@ void PlantNode::finish_step() {
   run_.in_flight = false;
   ++run_.step;
   run_.progress_at = std::chrono::steady_clock::now();
+  if (run_.sensing) {
+    run_.sensing_wall += run_.progress_at - run_.started_at;
+    ++run_.sensing_steps;
+  } else {
+    run_.control_wall += run_.progress_at - run_.started_at;
+  }
 }
 
 std::string PlantNode::lockstep_waits_for() const {
@@ -424,6 +449,8 @@ std::string PlantNode::lockstep_waits_for() const {
     return acks_.silent(config_.end_ack_from, k - run_.window) + " for step " +
            std::to_string(k - run_.window);
   std::string who = run_.asked.empty() ? std::string() : acks_.silent(run_.asked, k);
+  const std::string volunteers = awaited_volunteers();
+  if (!volunteers.empty()) who += (who.empty() ? "" : ", ") + volunteers;
   if (!step_answered() && who.empty()) who = "the controller";
   return who + " for step " + std::to_string(k);
 }

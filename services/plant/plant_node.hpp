@@ -61,8 +61,14 @@ class PlantNode {
     bool in_flight = false;  // its state (and clock, if any) is out, its answers awaited
     bool clock_sent = false;
     std::vector<std::string> asked;  // the sensors asked at this step
+    bool sensing = false;            // some sensor answers it: asked, or a volunteer
     std::chrono::steady_clock::time_point progress_at;
     uint64_t last_report = 0;
+    std::chrono::steady_clock::time_point started_at;  // of the step in flight
+    // Wall time spent on steps with a sensing round and on the others, for the run's summary:
+    // where a lockstep step's time goes.
+    std::chrono::nanoseconds sensing_wall{0}, control_wall{0};
+    uint64_t sensing_steps = 0;
     std::exception_ptr error;  // thrown on a DDS thread, rethrown by run_lockstep
   };
   // All with mutex_ held. advance_lockstep goes as far as the answers in allow and never throws.
@@ -70,6 +76,7 @@ class PlantNode {
   bool start_step();                  // false while the recorder window holds the step back
   bool command_answers_step() const;  // the controller's latest command is for the step in flight
   bool step_answered() const;
+  std::string awaited_volunteers() const;  // volunteers whose ack of the step in flight is due
   // The controller answers each step with its command, or (when it has none, e.g. its IMU input
   // is gone) with an ack; the command goes to the vehicle, then the vehicle flies the step.
   void finish_step();

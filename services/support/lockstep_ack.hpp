@@ -10,10 +10,12 @@ namespace pf::service {
 
 // A lockstep peer's answer to the plant: "step done, I have published this many samples on
 // `topic`, and publish nothing before next_publish_ns" (a sensor's lookahead; the controller and
-// recorder publish no sensor samples, name no topic and leave it at LOOKAHEAD_ANY_STEP).
+// recorder publish no sensor samples, name no topic and leave it at LOOKAHEAD_ANY_STEP). A
+// volunteer acks the steps its lookahead names without being asked.
 inline void send_ack(dds::Writer<pf::msg::LockstepAck>& writer, uint32_t vehicle, const std::string& node,
                      uint64_t step, uint64_t published,
-                     uint64_t next_publish_ns = pf::msg::LOOKAHEAD_ANY_STEP, const char* topic = "") {
+                     uint64_t next_publish_ns = pf::msg::LOOKAHEAD_ANY_STEP, const char* topic = "",
+                     bool volunteers = false) {
   pf::msg::LockstepAck a;
   a.vehicle_id(vehicle);
   a.node(node);
@@ -21,6 +23,7 @@ inline void send_ack(dds::Writer<pf::msg::LockstepAck>& writer, uint32_t vehicle
   a.published_count(published);
   a.next_publish_ns(next_publish_ns);
   a.topic(topic);
+  a.volunteers(volunteers);
   writer.write(a);
 }
 

@@ -56,7 +56,7 @@ TEST(CsvFormat, HeadersFollowIdlOrderAndAxisNaming) {
             "vehicle_id,step,stamp_ns,phase,imu_count,command_count,status_count,sensors,sensor_topics,"
             "published,asked,lookahead");
   EXPECT_EQ(join(csv_columns<pf::msg::LockstepAck>()),
-            "vehicle_id,node,step,published_count,topic,next_publish_ns");
+            "vehicle_id,node,step,published_count,topic,next_publish_ns,volunteers");
 }
 
 TEST(CsvFormat, RowHasOneValuePerHeaderColumn) {

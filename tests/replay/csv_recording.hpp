@@ -5,9 +5,9 @@
 
 namespace pf::replay_test {
 
-// Writes `out` from LOGGER_DIR/pf_setpoint.csv, pf_mocap_pose.csv, pf_vehicle_imu.csv and
-// pf_lockstep_clock.csv, one channel per topic, messages in row order. Throws on a missing file
-// or a malformed row (naming file and line).
+// Writes `out` from LOGGER_DIR/pf_setpoint.csv, pf_mocap_pose.csv, pf_vehicle_imu.csv,
+// pf_lockstep_clock.csv and pf_lockstep_ack.csv, one channel per topic, messages in row order. Throws on a
+// missing file or a malformed row (naming file and line).
 void mcap_from_logger_csv(const std::filesystem::path& logger_dir, const std::filesystem::path& out);
 
 }  // namespace pf::replay_test

@@ -64,6 +64,42 @@ TEST(AckLedger, SilentListsWhoHasNotAnsweredTheStep) {
   EXPECT_EQ(ledger.silent({"mocap"}, 3), "");
 }
 
+TEST(AckLedger, AVolunteerIsAwaitedAtTheStepsItsLookaheadNamesNotAsked) {
+  AckLedger ledger;
+  const std::vector<std::string> sensors{"mocap", "setpoint"};
+  EXPECT_EQ(ledger.to_ask(sensors, 0), sensors) << "before its first ack a volunteer is asked like any";
+  ledger.record("mocap", {0, 1, 10 * kMs, "pf/mocap/pose", true});
+  ledger.record("setpoint", {0, 1, 500 * kMs, "pf/setpoint", false});
+  EXPECT_TRUE(ledger.volunteers("mocap"));
+  EXPECT_FALSE(ledger.volunteers("setpoint"));
+  EXPECT_FALSE(ledger.volunteers("nobody"));
+  EXPECT_EQ(ledger.awaited_volunteers(sensors, 3, 6 * kMs), "") << "not a frame step";
+  EXPECT_EQ(ledger.awaited_volunteers(sensors, 5, 10 * kMs), "mocap");
+  EXPECT_TRUE(ledger.to_ask(sensors, 10 * kMs).empty()) << "a volunteer is never asked";
+  EXPECT_EQ(ledger.to_ask(sensors, 500 * kMs), std::vector<std::string>{"setpoint"});
+  ledger.record("mocap", {5, 2, 20 * kMs, "pf/mocap/pose", true});
+  EXPECT_EQ(ledger.awaited_volunteers(sensors, 5, 10 * kMs), "") << "its ack of the step is in";
+  EXPECT_EQ(ledger.awaited_volunteers(sensors, 6, 12 * kMs), "");
+}
+
+TEST(AckLedger, WithVolunteersTakesTheirCountsOrWaitsForTheirAck) {
+  AckLedger ledger;
+  const std::vector<std::string> sensors{"mocap", "setpoint"};
+  ledger.record("mocap", {0, 1, 10 * kMs, "pf/mocap/pose", true});
+  ledger.record("setpoint", {0, 1, 500 * kMs, "pf/setpoint", false});
+  // What a clock built from an older copy says: the volunteer's entry is replaced, the other kept.
+  const std::vector<SensorCount> clock{{"mocap", "", 0}, {"setpoint", "pf/setpoint", 1}};
+  const auto quiet = ledger.with_volunteers(clock, sensors, 3, 6 * kMs);
+  ASSERT_TRUE(quiet.has_value());
+  EXPECT_EQ(due_on(*quiet, "pf/mocap/pose"), 1u);
+  EXPECT_EQ(due_on(*quiet, "pf/setpoint"), 1u);
+  EXPECT_FALSE(ledger.with_volunteers(clock, sensors, 5, 10 * kMs).has_value()) << "its frame's ack is due";
+  ledger.record("mocap", {5, 2, 20 * kMs, "pf/mocap/pose", true});
+  const auto framed = ledger.with_volunteers(clock, sensors, 5, 10 * kMs);
+  ASSERT_TRUE(framed.has_value());
+  EXPECT_EQ(due_on(*framed, "pf/mocap/pose"), 2u) << "the pose of the frame step counts";
+}
+
 TEST(SensorCounts, InputsDueOnATopicAreTheSumOverItsSensors) {
   // Two mocap systems and a mission: the controller's pose gate waits for both systems' frames.
   const std::vector<SensorCount> sensors = {

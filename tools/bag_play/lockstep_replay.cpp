@@ -35,6 +35,7 @@ namespace {
 struct RecordedSample {
   std::vector<std::uint8_t> bytes;
   std::uint64_t stamp_ns = 0;
+  std::uint64_t seq = 0;  // an IMU sample's: the plant's step
 };
 
 struct Step {
@@ -63,6 +64,41 @@ typename PubSubType::type decode(const std::vector<std::uint8_t>& bytes, const s
   return sample;
 }
 
+// The lockstep sensors' recorded acks: a sensor's count at step k is the one its last ack of a
+// step <= k gave (it publishes nothing between the steps it acks).
+class SensorAnswers {
+ public:
+  SensorAnswers(const std::vector<pf::msg::LockstepClock>& clocks,
+                const std::vector<pf::msg::LockstepAck>& acks) {
+    for (const auto& c : clocks) {
+      for (const auto& name : c.sensors()) by_sensor_.try_emplace(name.to_string());
+    }
+    for (const auto& a : acks) {
+      auto it = by_sensor_.find(a.node().to_string());
+      if (it == by_sensor_.end()) continue;
+      auto& answer = it->second[a.step()];  // a re-sent ack says the same
+      answer = {a.node().to_string(), a.topic().to_string(), a.published_count()};
+    }
+  }
+  bool complete() const {
+    return !by_sensor_.empty() &&
+           std::all_of(by_sensor_.begin(), by_sensor_.end(), [](const auto& s) { return !s.second.empty(); });
+  }
+  void count(std::uint64_t plant_step, Step& step) const {
+    std::vector<pf::lockstep::SensorCount> counts;
+    for (const auto& [name, by_step] : by_sensor_) {
+      auto it = by_step.upper_bound(plant_step);
+      counts.push_back(it == by_step.begin() ? pf::lockstep::SensorCount{name, "", 0}
+                                             : std::prev(it)->second);
+    }
+    step.pose_count = pf::lockstep::due_on(counts, pf::dds::kMocapPose);
+    step.setpoint_count = pf::lockstep::due_on(counts, pf::dds::kSetpoint);
+  }
+
+ private:
+  std::map<std::string, std::map<std::uint64_t, pf::lockstep::SensorCount>> by_sensor_;
+};
+
 struct Recording {
   std::vector<RecordedSample> setpoints, poses, imus;
   std::vector<Step> steps;
@@ -76,6 +112,7 @@ Recording load(const std::filesystem::path& file) {
   const auto channels = recorded_channels(file, reader.summary());
   Recording rec;
   std::vector<pf::msg::LockstepClock> clocks;
+  std::vector<pf::msg::LockstepAck> acks;
   reader.for_each_message([&](const pf::mcap::MessageView& m) {
     const auto& channel = channels.at(m.channel_id);
     const auto* data = reinterpret_cast<const std::uint8_t*>(m.data.data());
@@ -92,7 +129,9 @@ Recording load(const std::filesystem::path& file) {
     } else if (channel.topic == pf::dds::kImu) {
       rec.imu_type = channel.type_name;
       auto i = decode<pf::msg::ImuStatePubSubType>(bytes, where);
-      rec.imus.push_back({std::move(bytes), i.stamp_ns()});
+      rec.imus.push_back({std::move(bytes), i.stamp_ns(), i.seq()});
+    } else if (channel.topic == pf::dds::kLockstepAck) {
+      acks.push_back(decode<pf::msg::LockstepAckPubSubType>(bytes, where));
     } else if (channel.topic == pf::dds::kLockstepClock) {
       clocks.push_back(decode<pf::msg::LockstepClockPubSubType>(bytes, where));
     }
@@ -117,6 +156,12 @@ Recording load(const std::filesystem::path& file) {
     if (c.phase() != pf::msg::PHASE_END)
       last_control_stamp = std::max(last_control_stamp.value_or(0), c.stamp_ns());
   }
+  const SensorAnswers answers(clocks, acks);
+  if (!answers.complete() && !clocks.empty())
+    spdlog::warn(
+        "{}: not every lockstep sensor's {} samples are recorded: each step's inputs are taken from the "
+        "clocks, which miss the frame steps a volunteer (a simulated mocap) acked unasked",
+        file.string(), pf::dds::kLockstepAck);
   for (const auto& imu : rec.imus) {
     if (rec.end_clock && imu.stamp_ns >= rec.end_clock->stamp_ns()) continue;
     if (!rec.end_clock && last_control_stamp && imu.stamp_ns > *last_control_stamp) continue;
@@ -130,6 +175,9 @@ Recording load(const std::filesystem::path& file) {
         step.step = same->second->step();
       step.count_from(*next->second);
     }
+    // A volunteer's frame step has no clock: the recorded acks, where the recording has every
+    // sensor's, give each step's counts exactly.
+    if (answers.complete()) answers.count(imu.seq, step);
     rec.steps.push_back(step);
   }
   return rec;
