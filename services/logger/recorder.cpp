@@ -119,7 +119,9 @@ std::vector<std::string> split_topic_list(const std::string& list) {
 }
 
 Recorder::Recorder(RecorderOptions options)
-    : options_(std::move(options)), started_(std::chrono::steady_clock::now()) {
+    : options_(std::move(options)),
+      started_(std::chrono::steady_clock::now()),
+      batcher_(options_.wake_batch) {
   recorded_topics_ = select_topics(options_.topic_regex);
   for (const auto& topic : options_.ready_topics) {
     const bool known = std::any_of(std::begin(dds::kAllTopics), std::end(dds::kAllTopics),
@@ -181,16 +183,36 @@ void Recorder::subscribe(Channel& channel) {
   std::function<void(const Message&, const Info&)> callback;
   if constexpr (std::is_same_v<Message, pf::msg::LockstepClock>) {
     callback = [this, target](const Message& m, const Info& info) {
+      pace_begin();
       on_sample(*target, &m, info);
       on_clock(m);
+      pace_end();
     };
   } else {
-    callback = [this, target](const Message& m, const Info& info) { on_sample(*target, &m, info); };
+    callback = [this, target](const Message& m, const Info& info) {
+      pace_begin();
+      on_sample(*target, &m, info);
+      pace_end();
+    };
   }
   auto reader =
       participant_->make_reader_with_info<PubSubType>(channel.topic, std::move(callback), options_.qos);
   channel.matched = [reader] { return reader.matched(); };
 }
+
+namespace {
+// Per receive thread: Fast DDS runs one per transport, each with its own queue.
+thread_local WakeBatcher::ThreadState batch_thread;
+}  // namespace
+
+void Recorder::pace_begin() {
+  const auto nap = batcher_.sleep_before(batch_thread, WakeBatcher::Clock::now());
+  if (nap <= WakeBatcher::Clock::duration::zero()) return;
+  std::this_thread::sleep_for(nap);
+  batch_thread.last_sleep_end = WakeBatcher::Clock::now();
+}
+
+void Recorder::pace_end() { batch_thread.last_end = WakeBatcher::Clock::now(); }
 
 Recorder::~Recorder() {
   try {

@@ -20,6 +20,7 @@
 #include "dds/participant.hpp"
 #include "lockstep/recording_progress.hpp"
 #include "logger/topic_sink.hpp"
+#include "logger/wake_batcher.hpp"
 #include "passiflight.h"
 
 namespace pf::logger {
@@ -46,6 +47,9 @@ struct RecorderOptions {
   // Lockstep: reliable, transient-local, deep: nothing is lost. RealtimeRecorder: readers that
   // match the realtime (best-effort) writers; what is lost shows as gaps in summary.json.
   dds::QosSet qos = dds::QosSet::Lockstep;
+  // A receive thread that was idle sleeps this long before it takes its next sample, so the
+  // samples meanwhile cost their writers no wake-up (wake_batcher.hpp). 0: take each at once.
+  std::chrono::microseconds wake_batch{1000};
 };
 
 // Topics the pattern selects, in kAllTopics order. Throws std::invalid_argument on a bad pattern
@@ -140,6 +144,10 @@ class Recorder {
   std::mutex finish_mutex_;
   bool finished_ = false;
   std::thread worker_;
+  WakeBatcher batcher_{std::chrono::microseconds(0)};
+  // Around every DDS callback: the batch sleep of a receive thread that was idle, and its end.
+  void pace_begin();
+  void pace_end();
   dds::Writer<pf::msg::LockstepAck> ack_writer_;
   // Last member: destroyed first, so no DDS callback can run on a half-destroyed Recorder.
   std::unique_ptr<dds::Participant> participant_;

@@ -13,9 +13,11 @@ add_executable(pf_core_tests
   lockstep_test.cpp
   command_latency_test.cpp
   frame_schedule_test.cpp
-  inline_dispatch_test.cpp)
+  inline_dispatch_test.cpp
+  wake_batcher_test.cpp)
 target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core pf_vehicle pf_lockstep GTest::gtest_main pf_warnings)
-# support/inline_dispatch.hpp is header-only and DDS-free; the rest of services/support is not.
+# support/inline_dispatch.hpp and logger/wake_batcher.hpp are header-only and DDS-free; the rest of
+# services/ is not.
 target_include_directories(pf_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/services)
 gtest_discover_tests(pf_core_tests PROPERTIES LABELS unit)
 
