@@ -114,35 +114,45 @@ void PlantNode::on_control(const pf::msg::VehicleControl& c) {
                  result.reason);
 }
 
-void PlantNode::publish_state(uint64_t step) {
+void PlantNode::publish_state(uint64_t step, bool truth_first) {
+  // First what the step's critical path starts from: the IMU sample where the controller answers
+  // it at once, the truth where a mocap frames it first; the other feeds the recorder meanwhile.
+  if (truth_first) publish_truth(step);
+  publish_imu(step);
+  if (!truth_first) publish_truth(step);
+  publish_status(timing_.stamp_ns(step), false);
+}
+
+void PlantNode::publish_imu(uint64_t step) {
   const uint64_t stamp = timing_.stamp_ns(step);
   const sim::RigidBodyState& state = vehicle_.plant().state();
-  // The IMU first: the controller's answer to it is the step's critical path, the truth only
-  // feeds the recorder and a mocap frame.
   imu_sent_ = false;
   if (fault_.active(stamp)) {
     if (!imu_fault_logged_)
       spdlog::warn("fault injected: IMU stream stopped at t = {:.3f} s", timing_.time_s(step));
     imu_fault_logged_ = true;
-  } else {
-    const sim::ImuMeasurement m = imu_model_.measure(state);
-    pf::msg::ImuState imu;
-    imu.vehicle_id(common_.vehicle);
-    imu.stamp_ns(stamp);
-    imu.seq(step);
-    imu.orientation(service::to_array(m.orientation));
-    imu.omega_body(service::to_array(m.omega_body));
-    imu.accel_body(service::to_array(specific_force_body(step, state)));
-    if (config_.clock != service::ClockMode::Lockstep)
-      latency_.published(stamp, static_cast<int64_t>(service::monotonic_ns()));
-    imu_sent_ = imu_writer_.write(imu);
-    if (imu_sent_) ++imu_published_;
+    return;
   }
+  const sim::ImuMeasurement m = imu_model_.measure(state);
+  pf::msg::ImuState imu;
+  imu.vehicle_id(common_.vehicle);
+  imu.stamp_ns(stamp);
+  imu.seq(step);
+  imu.orientation(service::to_array(m.orientation));
+  imu.omega_body(service::to_array(m.omega_body));
+  imu.accel_body(service::to_array(specific_force_body(step, state)));
+  if (config_.clock != service::ClockMode::Lockstep)
+    latency_.published(stamp, static_cast<int64_t>(service::monotonic_ns()));
+  imu_sent_ = imu_writer_.write(imu);
+  if (imu_sent_) ++imu_published_;
+}
 
+void PlantNode::publish_truth(uint64_t step) {
+  const sim::RigidBodyState& state = vehicle_.plant().state();
   const sim::ActuatorInput& applied = vehicle_.plant().applied();
   pf::msg::SimTruth truth;
   truth.vehicle_id(common_.vehicle);
-  truth.stamp_ns(stamp);
+  truth.stamp_ns(timing_.stamp_ns(step));
   truth.step(step);
   truth.position(service::to_array(state.position));
   truth.velocity(service::to_array(state.velocity));
@@ -151,7 +161,6 @@ void PlantNode::publish_state(uint64_t step) {
   truth.thrust(applied.thrust);
   truth.torque_body(service::to_array(applied.torque_body));
   truth_writer_.write(truth);
-  publish_status(stamp, false);
 }
 
 Eigen::Vector3d PlantNode::specific_force_body(uint64_t step, const sim::RigidBodyState& state) {
@@ -371,13 +380,13 @@ bool PlantNode::start_step() {
   }
   const uint64_t stamp = timing_.stamp_ns(k);
   vehicle_now_ns_.store(stamp);
-  const auto started = std::chrono::steady_clock::now();
-  publish_state(k);
   // At a sensing step the controller, which reads the sensors' acks too, answers as soon as it
   // holds what they count: sensing and control overlap. At a step no sensor can publish at, the
   // controller's own copy of the lookahead tells it the same, and it answers the IMU sample.
   run_.asked = sensors_to_ask(stamp);
   run_.sensing = !run_.asked.empty() || !awaited_volunteers().empty();
+  const auto started = std::chrono::steady_clock::now();
+  publish_state(k, run_.sensing);
   run_.clock_sent = true;
   if (!run_.asked.empty()) {
     ++sense_rounds_;

@@ -31,7 +31,9 @@ class PlantNode {
  private:
   int run_lockstep();
   int run_realtime();
-  void publish_state(uint64_t step);
+  void publish_state(uint64_t step, bool truth_first = false);
+  void publish_imu(uint64_t step);
+  void publish_truth(uint64_t step);
   void publish_status(uint64_t now_ns, bool force);
   Eigen::Vector3d specific_force_body(uint64_t step, const sim::RigidBodyState& state);
   // With mutex_ held.
