@@ -28,14 +28,23 @@ std::vector<std::string> AckLedger::to_ask(const std::vector<std::string>& senso
   return out;
 }
 
+bool AckLedger::volunteer_awaited(const std::string& sensor, uint64_t step, uint64_t stamp_ns) const {
+  auto it = answers_.find(sensor);
+  return it != answers_.end() && it->second.volunteers && it->second.step < step &&
+         it->second.next_publish_ns <= stamp_ns;
+}
+
+bool AckLedger::any_volunteer_awaited(const std::vector<std::string>& sensors, uint64_t step,
+                                      uint64_t stamp_ns) const {
+  return std::any_of(sensors.begin(), sensors.end(),
+                     [&](const std::string& s) { return volunteer_awaited(s, step, stamp_ns); });
+}
+
 std::string AckLedger::awaited_volunteers(const std::vector<std::string>& sensors, uint64_t step,
                                           uint64_t stamp_ns) const {
   std::string list;
   for (const auto& s : sensors) {
-    auto it = answers_.find(s);
-    if (it == answers_.end() || !it->second.volunteers) continue;
-    if (it->second.step >= step || it->second.next_publish_ns > stamp_ns) continue;
-    list += (list.empty() ? "" : ", ") + s;
+    if (volunteer_awaited(s, step, stamp_ns)) list += (list.empty() ? "" : ", ") + s;
   }
   return list;
 }
@@ -48,7 +57,7 @@ bool AckLedger::volunteers(const std::string& node) const {
 std::optional<std::vector<SensorCount>> AckLedger::with_volunteers(std::vector<SensorCount> counts,
                                                                    const std::vector<std::string>& sensors,
                                                                    uint64_t step, uint64_t stamp_ns) const {
-  if (!awaited_volunteers(sensors, step, stamp_ns).empty()) return std::nullopt;
+  if (any_volunteer_awaited(sensors, step, stamp_ns)) return std::nullopt;
   for (auto& c : counts) {
     if (volunteers(c.name)) c = count(c.name);
   }

@@ -36,6 +36,8 @@ class AckLedger {
   // comma-separated ("" when none). A copy of the answers that is behind only names more.
   std::string awaited_volunteers(const std::vector<std::string>& sensors, uint64_t step,
                                  uint64_t stamp_ns) const;
+  // The same as a test, without building the list: for the loop's path.
+  bool any_volunteer_awaited(const std::vector<std::string>& sensors, uint64_t step, uint64_t stamp_ns) const;
   bool volunteers(const std::string& node) const;
   // `counts` with each volunteer's entry taken from its answers:
   // its ack of `step` where it may publish at stamp_ns, else its last (nothing since). Empty while
@@ -54,6 +56,7 @@ class AckLedger {
   std::vector<SensorCount> counts(const std::vector<std::string>& sensors) const;
 
  private:
+  bool volunteer_awaited(const std::string& sensor, uint64_t step, uint64_t stamp_ns) const;
   std::map<std::string, Answer, std::less<>> answers_;
 };
 

@@ -384,7 +384,7 @@ bool PlantNode::start_step() {
   // holds what they count: sensing and control overlap. At a step no sensor can publish at, the
   // controller's own copy of the lookahead tells it the same, and it answers the IMU sample.
   run_.asked = sensors_to_ask(stamp);
-  run_.sensing = !run_.asked.empty() || !awaited_volunteers().empty();
+  run_.sensing = !run_.asked.empty() || volunteer_awaited();
   const auto started = std::chrono::steady_clock::now();
   publish_state(k, run_.sensing);
   run_.clock_sent = true;
@@ -412,9 +412,14 @@ bool PlantNode::step_answered() const {
   const uint64_t k = run_.step;
   if (!run_.asked.empty() && !acks_.silent(run_.asked, k).empty()) return false;
   // A volunteer's ack keeps this copy of its lookahead and count current for the next clocks;
-  // it went out before the pose the command answers, so it rarely keeps the step waiting.
-  if (!awaited_volunteers().empty()) return false;
+  // the controller waited for it before commanding, so it rarely keeps the step waiting.
+  if (volunteer_awaited()) return false;
   return command_answers_step() || acks_.answered(service::kControllerPeer, k);
+}
+
+bool PlantNode::volunteer_awaited() const {
+  return config_.lookahead &&
+         acks_.any_volunteer_awaited(config_.lockstep_sensors, run_.step, timing_.stamp_ns(run_.step));
 }
 
 std::string PlantNode::awaited_volunteers() const {

@@ -78,7 +78,8 @@ class PlantNode {
   bool start_step();                  // false while the recorder window holds the step back
   bool command_answers_step() const;  // the controller's latest command is for the step in flight
   bool step_answered() const;
-  std::string awaited_volunteers() const;  // volunteers whose ack of the step in flight is due
+  bool volunteer_awaited() const;          // some volunteer's ack of the step in flight is due
+  std::string awaited_volunteers() const;  // which, for the timeout's message
   // The controller answers each step with its command, or (when it has none, e.g. its IMU input
   // is gone) with an ack; the command goes to the vehicle, then the vehicle flies the step.
   void finish_step();
