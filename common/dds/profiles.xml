@@ -283,6 +283,44 @@
     </qos>
   </data_reader>
 
+  <!-- pf/lockstep/truth: as pf/sim/truth, whose sensing steps it copies (lockstep only) -->
+  <data_writer profile_name="pf/lockstep/truth">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
+  </data_writer>
+  <data_reader profile_name="pf/lockstep/truth">
+    <topic>
+      <historyQos><kind>KEEP_LAST</kind><depth>4096</depth></historyQos>
+      <resourceLimitsQos>
+        <max_samples>131072</max_samples>
+        <max_instances>32</max_instances>
+        <max_samples_per_instance>4096</max_samples_per_instance>
+        <allocated_samples>64</allocated_samples>
+      </resourceLimitsQos>
+    </topic>
+    <qos>
+      <reliability><kind>RELIABLE</kind></reliability>
+      <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      <data_sharing><kind>OFF</kind></data_sharing>
+    </qos>
+  </data_reader>
+
   <!-- pf/setpoint: reliable, transient_local, KEEP_LAST 16 -->
   <data_writer profile_name="pf/setpoint">
     <topic>

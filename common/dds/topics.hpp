@@ -16,11 +16,15 @@ inline constexpr const char* kJoystickRaw = "pf/joystick/raw";
 inline constexpr const char* kHealth = "pf/health";
 inline constexpr const char* kLockstepClock = "pf/lockstep/clock";
 inline constexpr const char* kLockstepAck = "pf/lockstep/ack";
+// Lockstep only: the truth of each step some lockstep sensor answers (asked, or volunteering at
+// its lookahead), the same samples as on kSimTruth. A sensor that measures only at the steps it
+// publishes at reads this one and is not woken at the others (4 of 5 lab steps for a 100 Hz
+// mocap). A copy, so not in kAllTopics: the recorder records kSimTruth.
+inline constexpr const char* kLockstepTruth = "pf/lockstep/truth";
 
 inline constexpr const char* kAllTopics[] = {
-    kMocapPose, kImu,         kCommand, kControllerStatus, kSetpoint,
-    kSimTruth,  kJoystickRaw, kHealth,  kLockstepClock,    kLockstepAck,
-    kVehicleControl, kVehicleStatus,
+    kMocapPose,   kImu,    kCommand,       kControllerStatus, kSetpoint,       kSimTruth,
+    kJoystickRaw, kHealth, kLockstepClock, kLockstepAck,      kVehicleControl, kVehicleStatus,
 };
 
 }  // namespace pf::dds

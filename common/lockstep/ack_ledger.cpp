@@ -64,6 +64,30 @@ std::optional<std::vector<SensorCount>> AckLedger::with_volunteers(std::vector<S
   return counts;
 }
 
+std::optional<std::vector<SensorCount>> AckLedger::with_volunteers_publishing(
+    std::vector<SensorCount> counts, const std::vector<std::string>& sensors, uint64_t step,
+    uint64_t stamp_ns, uint64_t previous_stamp_ns, const std::string& one_per_step_topic) const {
+  if (previous_stamp_ns >= stamp_ns) return std::nullopt;
+  for (auto& c : counts) {
+    auto it = answers_.find(c.name);
+    if (it == answers_.end() || !it->second.volunteers) continue;
+    const Answer& last = it->second;
+    c = count(c.name);
+    if (!volunteer_awaited(c.name, step, stamp_ns)) continue;
+    // Its last ack promised nothing before next_publish_ns: if that lies after the step before,
+    // this step is the one sample it may have published since.
+    if (last.topic != one_per_step_topic || last.next_publish_ns <= previous_stamp_ns) return std::nullopt;
+    ++c.published;
+  }
+  // An awaited volunteer the counts do not list cannot be bounded here.
+  for (const auto& s : sensors) {
+    if (volunteer_awaited(s, step, stamp_ns) &&
+        std::none_of(counts.begin(), counts.end(), [&](const SensorCount& c) { return c.name == s; }))
+      return std::nullopt;
+  }
+  return counts;
+}
+
 std::string AckLedger::silent(const std::vector<std::string>& nodes, uint64_t step) const {
   std::string list;
   for (const auto& n : nodes) {

@@ -45,6 +45,16 @@ class AckLedger {
   std::optional<std::vector<SensorCount>> with_volunteers(std::vector<SensorCount> counts,
                                                           const std::vector<std::string>& sensors,
                                                           uint64_t step, uint64_t stamp_ns) const;
+  // Before a volunteer's ack of `step` is in: the counts as they are if each awaited volunteer
+  // published one sample at it. Holding that many proves it did, since nothing is published
+  // past the step in flight, so a consumer may answer on the sample and not wait for its ack.
+  // Only for volunteers that publish at most one sample per step, on `one_per_step_topic` (a
+  // mocap: one pose per frame), and only where `step` is the first they may publish at since
+  // their last ack (their lookahead lies after `previous_stamp_ns`, the step before's stamp);
+  // nullopt otherwise. A copy of the answers that is behind bounds nothing and gives nullopt.
+  std::optional<std::vector<SensorCount>> with_volunteers_publishing(
+      std::vector<SensorCount> counts, const std::vector<std::string>& sensors, uint64_t step,
+      uint64_t stamp_ns, uint64_t previous_stamp_ns, const std::string& one_per_step_topic) const;
   // The listed nodes that have not answered `step` yet, comma-separated ("" when all have).
   std::string silent(const std::vector<std::string>& nodes, uint64_t step) const;
   bool answered(const std::string& node, uint64_t step) const;

@@ -277,9 +277,9 @@ bool ControllerNode::try_answer_control() {
   const uint64_t step = clock.step(), now = clock.stamp_ns();
   if (lockstep_sensors_) {
     // A volunteer is not asked: its ack of this step, where its lookahead names it, counts.
-    auto with_volunteers = sensor_acks_.with_volunteers(std::move(counts), *lockstep_sensors_, step, now);
-    if (!with_volunteers) return false;
-    counts = std::move(*with_volunteers);
+    auto volunteered = with_volunteers(std::move(counts), step, now, clock.imu_count());
+    if (!volunteered) return false;
+    counts = std::move(*volunteered);
   }
   if (!inputs_held(counts, clock.imu_count())) return false;
   pending_control_.reset();
@@ -305,11 +305,24 @@ bool ControllerNode::try_answer_quiet() {
     if (!sensor_acks_.volunteers(sensor) && sensor_acks_.answered(sensor, step)) return false;
   }
   if (!sensor_acks_.to_ask(*lockstep_sensors_, stamp).empty()) return false;
-  const auto counts =
-      sensor_acks_.with_volunteers(sensor_acks_.counts(*lockstep_sensors_), *lockstep_sensors_, step, stamp);
+  const auto counts = with_volunteers(sensor_acks_.counts(*lockstep_sensors_), step, stamp, 0);
   if (!counts || !inputs_held(*counts, 0)) return false;
   answer_step(step, stamp);
   return true;
+}
+
+std::optional<std::vector<lockstep::SensorCount>> ControllerNode::with_volunteers(
+    std::vector<lockstep::SensorCount> counts, uint64_t step, uint64_t stamp_ns, uint64_t imu_due) {
+  if (auto exact = sensor_acks_.with_volunteers(counts, *lockstep_sensors_, step, stamp_ns)) return exact;
+  // A mocap sends its pose before its ack, and a frame is one pose: the pose of the first step
+  // it may publish at says what the ack will. Answering on it takes the ack's delivery off the
+  // step's critical path; a dropped frame sends no pose, and then the ack decides.
+  if (last_answered_step_ != step - 1) return std::nullopt;
+  auto bound = sensor_acks_.with_volunteers_publishing(std::move(counts), *lockstep_sensors_, step, stamp_ns,
+                                                       last_answered_stamp_, dds::kMocapPose);
+  if (!bound || !inputs_held(*bound, imu_due)) return std::nullopt;
+  ++answered_before_ack_;
+  return bound;
 }
 
 void ControllerNode::answer_step(uint64_t step, uint64_t now) {
@@ -345,6 +358,7 @@ void ControllerNode::answer_step(uint64_t step, uint64_t now) {
   }
   if (!sent) queue_ack(step);
   last_answered_step_ = step;
+  last_answered_stamp_ = now;
 }
 
 void ControllerNode::queue_ack(uint64_t step) {
@@ -412,8 +426,10 @@ void ControllerNode::on_sample(const pf::msg::LockstepAck& a, uint64_t) {
 
 void ControllerNode::on_sample(const pf::msg::LockstepClock& clock, uint64_t) {
   if (clock.phase() == pf::msg::PHASE_END) {
-    spdlog::info("lockstep run ended at step {}: {} commands, {} set-points rejected", clock.step(),
-                 commands_sent_, core_.setpoints_rejected());
+    spdlog::info(
+        "lockstep run ended at step {}: {} commands, {} set-points rejected; {} steps answered on a "
+        "volunteer's sample before its ack",
+        clock.step(), commands_sent_, core_.setpoints_rejected(), answered_before_ack_);
     dispatch_.finish();
     return;
   }

@@ -69,6 +69,12 @@ class ControllerNode {
   void answer_step(uint64_t step, uint64_t now_ns);
   // Whether the poses and set-points the sensors count (summed per topic) and imu_due IMU samples are here.
   bool inputs_held(const std::vector<lockstep::SensorCount>& sensors, uint64_t imu_due) const;
+  // `counts` with the volunteers' entries for this step (AckLedger::with_volunteers), or, while a
+  // volunteer's ack of it trails the pose it sent first, the counts that pose completes; nullopt
+  // while neither tells.
+  std::optional<std::vector<lockstep::SensorCount>> with_volunteers(std::vector<lockstep::SensorCount> counts,
+                                                                    uint64_t step, uint64_t stamp_ns,
+                                                                    uint64_t imu_due);
 
   uint32_t vehicle_;
   ControllerNodeConfig config_;
@@ -103,6 +109,8 @@ class ControllerNode {
   std::optional<pf::msg::LockstepClock> pending_control_;
   std::optional<pf::msg::ActuatorCommand> last_command_;
   std::optional<uint64_t> last_answered_step_;
+  uint64_t last_answered_stamp_ = 0;
+  uint64_t answered_before_ack_ = 0;  // for the run's summary
   uint64_t commands_sent_ = 0;
   uint64_t imu_steps_ = 0;
   uint64_t last_imu_stamp_ns_ = 0;

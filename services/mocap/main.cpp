@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
       "  vrpn   a VRPN tracker server, e.g. Motive, Vicon Tracker, Qualisys (realtime)\n"
       "Real systems: 'bodies:' maps rigid-body names to vehicle ids, 'axes: y-up|z-up' converts to\n"
       "ENU, a velocity is estimated where the system gives none (services/mocap/mocap.yaml).\n"
-      "  reads:  pf/sim/truth and pf/lockstep/clock (sim), the mocap system's network stream\n"
+      "  reads:  pf/sim/truth (sim; in lockstep without latency pf/lockstep/truth, the truth of\n"
+      "          the steps it answers only) and pf/lockstep/clock, the mocap system's network stream\n"
       "  writes: pf/mocap/pose (MocapPose), pf/lockstep/ack (lockstep), pf/health",
       "pf-mocap"};
   pf::dds::add_common_options(app, common);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "control/pbc_config.hpp"
 #include "lockstep/lookahead.hpp"
 #include "support/clock_qos.hpp"
 #include "support/lockstep_ack.hpp"
@@ -25,8 +26,17 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
                                            {"stop", "freeze", "untracked"})) {
   const auto qos = service::qos_set(config_.clock);
+  // In lockstep a pose without latency is measured at the very step it goes out, which is a step
+  // this sensor answers, asked or volunteering: the plant's copy of those steps' truth is all it
+  // needs, and the steps between frames do not wake it. With latency it measures the truth of an
+  // earlier step, which that copy need not hold; framing every step, it would only make the
+  // plant write each truth twice. Either topic gives the same poses.
+  const double step_hz = control::load_profile(config_.profile).attitude_rate_hz;
+  const bool skips_steps = static_cast<double>(period_ns) * step_hz > 1e9 * 1.000001;
+  const bool at_answered_steps =
+      config_.clock == service::ClockMode::Lockstep && config_.sim.latency_s == 0.0 && skips_steps;
   truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
-      dds::kSimTruth,
+      at_answered_steps ? dds::kLockstepTruth : dds::kSimTruth,
       [this](const pf::msg::SimTruth& t) {
         if (t.vehicle_id() == vehicle_) dispatch_.run([&] { on_truth_sample(t); });
       },

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
       "pf/lockstep/ack,\n"
       "          pf/health\n"
       "  writes: pf/vehicle/imu (ImuState), pf/vehicle/status, pf/sim/truth (SimTruth), pf/lockstep/clock,\n"
-      "          pf/health\n"
+      "          pf/lockstep/truth (the truth of the steps a lockstep sensor answers), pf/health\n"
       "Commands pass the vehicle base's checks (finite, armed, fresh, within limits); commands stale\n"
       "longer than safety.command_timeout_s cut the motors, longer than disarm_after_stale_s disarm.\n"
       "The vehicle rests on the ground (z = 0) until thrust exceeds its weight.\n"

@@ -59,6 +59,8 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
   imu_writer_ = participant_.make_writer<pf::msg::ImuStatePubSubType>(dds::kImu, qos_);
   status_writer_ = participant_.make_writer<pf::msg::VehicleStatusPubSubType>(dds::kVehicleStatus, qos_);
   clock_writer_ = participant_.make_writer<pf::msg::LockstepClockPubSubType>(dds::kLockstepClock);
+  if (lockstep)
+    sensing_truth_writer_ = participant_.make_writer<pf::msg::SimTruthPubSubType>(dds::kLockstepTruth, qos_);
   auto on_command = [this, lockstep](const pf::msg::ActuatorCommand& c) {
     if (c.vehicle_id() != common_.vehicle) return;
     if (!lockstep) {
@@ -114,12 +116,21 @@ void PlantNode::on_control(const pf::msg::VehicleControl& c) {
                  result.reason);
 }
 
-void PlantNode::publish_state(uint64_t step, bool truth_first) {
-  // First what the step's critical path starts from: the IMU sample where the controller answers
-  // it at once, the truth where a mocap frames it first; the other feeds the recorder meanwhile.
-  if (truth_first) publish_truth(step);
+void PlantNode::publish_state(uint64_t step, bool sensing) {
+  // First what the step's critical path starts from: where a sensor answers, the truth it
+  // measures (a mocap frames it before the controller can answer), on both topics, since a
+  // mocap that frames every step reads the full one; elsewhere the IMU sample the controller
+  // answers at once, and the truth for the recorder after it.
+  const pf::msg::SimTruth truth = truth_message(step);
+  if (sensing) {
+    // Where no sensor reads the copy (a mocap framing every step reads the full topic), it is
+    // not written at all. One that matched late gets it with the re-sent clock.
+    sensing_truth_skipped_ = sensing_truth_writer_.matched() == 0;
+    if (!sensing_truth_skipped_) sensing_truth_writer_.write(truth);
+    truth_writer_.write(truth);
+  }
   publish_imu(step);
-  if (!truth_first) publish_truth(step);
+  if (!sensing) truth_writer_.write(truth);
   publish_status(timing_.stamp_ns(step), false);
 }
 
@@ -147,7 +158,7 @@ void PlantNode::publish_imu(uint64_t step) {
   if (imu_sent_) ++imu_published_;
 }
 
-void PlantNode::publish_truth(uint64_t step) {
+pf::msg::SimTruth PlantNode::truth_message(uint64_t step) const {
   const sim::RigidBodyState& state = vehicle_.plant().state();
   const sim::ActuatorInput& applied = vehicle_.plant().applied();
   pf::msg::SimTruth truth;
@@ -160,7 +171,7 @@ void PlantNode::publish_truth(uint64_t step) {
   truth.omega_body(service::to_array(state.omega_body));
   truth.thrust(applied.thrust);
   truth.torque_body(service::to_array(applied.torque_body));
-  truth_writer_.write(truth);
+  return truth;
 }
 
 Eigen::Vector3d PlantNode::specific_force_body(uint64_t step, const sim::RigidBodyState& state) {
@@ -298,7 +309,13 @@ int PlantNode::run_lockstep() {
       // Same sample again: a peer that matched late or lost it answers, duplicates are answered
       // idempotently. Not while the recorder window holds a step back: nobody lost a clock then,
       // and a re-sent CONTROL phase would make the controller publish its last command twice.
-      if (quiet >= kResendPeriod && run_.in_flight && run_.clock_sent) clock_writer_.write(clock_msg_);
+      if (quiet >= kResendPeriod && run_.in_flight) {
+        if (run_.sensing && sensing_truth_skipped_ && sensing_truth_writer_.matched() > 0) {
+          sensing_truth_writer_.write(truth_message(run_.step));  // the step's state: not flown yet
+          sensing_truth_skipped_ = false;
+        }
+        if (run_.clock_sent) clock_writer_.write(clock_msg_);
+      }
     }
     if (run_.error) std::rethrow_exception(run_.error);
     vehicle_now_ns_.store(timing_.stamp_ns(steps));

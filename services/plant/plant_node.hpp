@@ -31,9 +31,10 @@ class PlantNode {
  private:
   int run_lockstep();
   int run_realtime();
-  void publish_state(uint64_t step, bool truth_first = false);
+  // `sensing`: some lockstep sensor answers this step; its truth goes to kLockstepTruth too.
+  void publish_state(uint64_t step, bool sensing = false);
   void publish_imu(uint64_t step);
-  void publish_truth(uint64_t step);
+  pf::msg::SimTruth truth_message(uint64_t step) const;
   void publish_status(uint64_t now_ns, bool force);
   Eigen::Vector3d specific_force_body(uint64_t step, const sim::RigidBodyState& state);
   // With mutex_ held.
@@ -96,6 +97,7 @@ class PlantNode {
   dds::HealthPublisher health_;
   service::PeerTracker peers_;
   dds::Writer<pf::msg::SimTruth> truth_writer_;
+  dds::Writer<pf::msg::SimTruth> sensing_truth_writer_;  // lockstep only
   dds::Writer<pf::msg::ImuState> imu_writer_;
   dds::Writer<pf::msg::VehicleStatus> status_writer_;
   dds::Writer<pf::msg::LockstepClock> clock_writer_;
@@ -126,6 +128,7 @@ class PlantNode {
   vehicle::Arming last_arming_ = vehicle::Arming::Disarmed;
   bool arm_pending_ = false;
   bool imu_fault_logged_ = false;
+  bool sensing_truth_skipped_ = false;                // the step in flight's copy found no reader
   bool imu_sent_ = false;                             // the IMU sample of the step in flight went out
   std::optional<Eigen::Vector3d> previous_velocity_;  // truth of the last IMU sample
 };

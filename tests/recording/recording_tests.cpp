@@ -201,6 +201,10 @@ TEST(Recording, NothingLostAt1kHz) {
       EXPECT_GE(recorded(topic), run_poses) << topic;
       EXPECT_LE(recorded(topic), n) << topic;
       EXPECT_LE(n - run_poses, 1u) << topic << ": more than the final pose beyond the END count";
+    } else if (topic == "pf/lockstep/truth") {
+      // The plant's copy of the truth at the steps a sensor answers, for that sensor: not
+      // recorded, and never more than the truth itself.
+      EXPECT_LE(n, published.at("pf/sim/truth")) << topic;
     } else if (topic == "pf/health") {
       // Each node's STOPPING report is sent while the stack shuts down, possibly after the
       // logger closed; every other health sample must be there.

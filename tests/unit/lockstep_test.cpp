@@ -100,6 +100,39 @@ TEST(AckLedger, WithVolunteersTakesTheirCountsOrWaitsForTheirAck) {
   EXPECT_EQ(due_on(*framed, "pf/mocap/pose"), 2u) << "the pose of the frame step counts";
 }
 
+TEST(AckLedger, APoseBeforeItsAckBoundsAVolunteerOnlyAtItsFirstPossibleStep) {
+  // 100 Hz mocaps on a 500 Hz plant (2 ms steps), one pose per frame.
+  AckLedger ledger;
+  const std::vector<std::string> sensors{"mocap", "setpoint"};
+  ledger.record("mocap", {0, 1, 10 * kMs, "pf/mocap/pose", true});
+  ledger.record("setpoint", {0, 1, 500 * kMs, "pf/setpoint", false});
+  const std::vector<SensorCount> clock = ledger.counts(sensors);
+  const auto frame = ledger.with_volunteers_publishing(clock, sensors, 5, 10 * kMs, 8 * kMs, "pf/mocap/pose");
+  ASSERT_TRUE(frame.has_value());
+  EXPECT_EQ(due_on(*frame, "pf/mocap/pose"), 2u) << "its frame's pose, if it sent one";
+  EXPECT_EQ(due_on(*frame, "pf/setpoint"), 1u) << "an asked sensor's count is as acked";
+  // A copy that missed an ack: the volunteer may have published at an earlier step too.
+  EXPECT_FALSE(
+      ledger.with_volunteers_publishing(clock, sensors, 6, 12 * kMs, 10 * kMs, "pf/mocap/pose").has_value());
+  EXPECT_FALSE(
+      ledger.with_volunteers_publishing(clock, sensors, 5, 10 * kMs, 8 * kMs, "pf/joystick/raw").has_value())
+      << "a sensor that may publish several samples a step is not bounded by one";
+  const auto quiet = ledger.with_volunteers_publishing(clock, sensors, 3, 6 * kMs, 4 * kMs, "pf/mocap/pose");
+  ASSERT_TRUE(quiet.has_value()) << "no volunteer awaited: the exact counts";
+  EXPECT_EQ(due_on(*quiet, "pf/mocap/pose"), 1u);
+  // Two mocaps framing at one step: each may add one pose.
+  ledger.record("mocap2", {0, 1, 10 * kMs, "pf/mocap/pose", true});
+  const std::vector<std::string> two{"mocap", "mocap2"};
+  const auto both =
+      ledger.with_volunteers_publishing(ledger.counts(two), two, 5, 10 * kMs, 8 * kMs, "pf/mocap/pose");
+  ASSERT_TRUE(both.has_value());
+  EXPECT_EQ(due_on(*both, "pf/mocap/pose"), 4u);
+  EXPECT_FALSE(
+      ledger.with_volunteers_publishing({{"mocap", "", 0}}, two, 5, 10 * kMs, 8 * kMs, "pf/mocap/pose")
+          .has_value())
+      << "an awaited volunteer the counts leave out";
+}
+
 TEST(SensorCounts, InputsDueOnATopicAreTheSumOverItsSensors) {
   // Two mocap systems and a mission: the controller's pose gate waits for both systems' frames.
   const std::vector<SensorCount> sensors = {
