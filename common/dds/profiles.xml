@@ -12,6 +12,14 @@
   Every endpoint states data_sharing OFF (all passiflight types are keyed, which 2.9 never shares,
   but saying so keeps the choice visible) and SYNCHRONOUS publish mode (write() returns after the
   sample reached the transport; no extra thread per writer).
+
+  Reliable writers suppress NACKs for 5 ms after a send (nackSupressionDuration; Fast DDS's default
+  is 0). With 0, every sample re-arms a timer per matched reader that fires at once, and the
+  writer's event thread wakes for each sample it sends: measured here, that was a third of the
+  lockstep stack's CPU (paper square 30 -> 20 CPU-s, lab 2.7 -> 1.9). A timer already armed is not
+  re-armed, so with 5 ms it runs at most every 5 ms. The cost: a NACK for a sample sent less than
+  5 ms ago waits for the next heartbeat (100 ms) to be answered; on shared memory a sample is lost
+  only when a reader's port overflows.
 -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
 
@@ -112,6 +120,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/mocap/pose">
@@ -150,6 +159,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/vehicle/imu">
@@ -188,6 +198,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/vehicle/command">
@@ -226,6 +237,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/controller/status">
@@ -264,6 +276,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/sim/truth">
@@ -302,6 +315,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/lockstep/truth">
@@ -340,6 +354,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/setpoint">
@@ -413,6 +428,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/health">
@@ -453,6 +469,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/lockstep/clock">
@@ -492,6 +509,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/lockstep/ack">
@@ -531,6 +549,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/vehicle/control">
@@ -569,6 +588,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="pf/vehicle/status">
@@ -745,6 +765,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="realtime:pf/vehicle/command">
@@ -782,6 +803,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="realtime:pf/setpoint">
@@ -818,6 +840,7 @@
     </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackSupressionDuration><sec>0</sec><nanosec>5000000</nanosec></nackSupressionDuration>
       </times>
   </data_writer>
   <data_reader profile_name="realtime:pf/vehicle/status">

@@ -107,6 +107,12 @@ TEST_F(DdsTest, EveryTopicHasItsWriterAndReaderProfile) {
     EXPECT_EQ(w.data_sharing().kind(), fdds::OFF);
     EXPECT_EQ(r.data_sharing().kind(), fdds::OFF);
     EXPECT_EQ(w.publish_mode().kind, fdds::SYNCHRONOUS_PUBLISH_MODE);
+    if (expected.reliable) {
+      // Not Fast DDS's 0, which wakes the writer's event thread for every sample (profiles.xml).
+      const auto& suppression = w.reliable_writer_qos().times.nackSupressionDuration;
+      EXPECT_EQ(suppression.seconds, 0);
+      EXPECT_EQ(suppression.nanosec, 5'000'000u);
+    }
   }
   participant.native()->delete_publisher(publisher);
   participant.native()->delete_subscriber(subscriber);
