@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -124,6 +127,40 @@ TEST(CsvFormat, DoublesRoundTripBitExact) {
     append_csv_double(text, v);
     const double back = std::strtod(text.c_str(), nullptr);
     EXPECT_EQ(std::memcmp(&back, &v, sizeof v), 0) << text;
+  }
+}
+
+TEST(CsvFormat, DoublesAreSpelledExactlyAsPrintfG17) {
+  // The contract is %.17g; the formatter is not printf, so compare over random bit patterns
+  // (every exponent, subnormals, NaNs with sign and payload) and the edges.
+  std::mt19937_64 rng(13);
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1.0,
+                                -1.0,
+                                1e16,
+                                1e17,
+                                1e-5,
+                                1e-4,
+                                123456789012345678.0,
+                                std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::quiet_NaN(),
+                                -std::numeric_limits<double>::quiet_NaN(),
+                                std::numeric_limits<double>::denorm_min(),
+                                std::numeric_limits<double>::max()};
+  for (int i = 0; i < 200000; ++i) {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    values.push_back(v);
+  }
+  for (double v : values) {
+    char expected[40];
+    std::snprintf(expected, sizeof expected, "%.17g", v);
+    std::string text;
+    append_csv_double(text, v);
+    ASSERT_EQ(text, expected);
   }
 }
 
