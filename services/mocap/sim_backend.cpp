@@ -31,10 +31,12 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
   // needs, and the steps between frames do not wake it. With latency it measures the truth of an
   // earlier step, which that copy need not hold; framing every step, it would only make the
   // plant write each truth twice. Either topic gives the same poses.
-  const double step_hz = control::load_profile(config_.profile).attitude_rate_hz;
-  const bool skips_steps = static_cast<double>(period_ns) * step_hz > 1e9 * 1.000001;
+  const auto skips_steps = [&] {
+    const double step_hz = control::load_profile(config_.profile).attitude_rate_hz;
+    return static_cast<double>(period_ns) * step_hz > 1e9 * 1.000001;
+  };
   const bool at_answered_steps =
-      config_.clock == service::ClockMode::Lockstep && config_.sim.latency_s == 0.0 && skips_steps;
+      config_.clock == service::ClockMode::Lockstep && config_.sim.latency_s == 0.0 && skips_steps();
   truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
       at_answered_steps ? dds::kLockstepTruth : dds::kSimTruth,
       [this](const pf::msg::SimTruth& t) {
