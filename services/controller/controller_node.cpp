@@ -313,7 +313,8 @@ bool ControllerNode::try_answer_quiet() {
 
 std::optional<std::vector<lockstep::SensorCount>> ControllerNode::with_volunteers(
     std::vector<lockstep::SensorCount> counts, uint64_t step, uint64_t stamp_ns, uint64_t imu_due) {
-  if (auto exact = sensor_acks_.with_volunteers(counts, *lockstep_sensors_, step, stamp_ns)) return exact;
+  if (!sensor_acks_.any_volunteer_awaited(*lockstep_sensors_, step, stamp_ns))
+    return sensor_acks_.with_volunteers(std::move(counts), *lockstep_sensors_, step, stamp_ns);
   // A mocap sends its pose before its ack, and a frame is one pose: the pose of the first step
   // it may publish at says what the ack will. Answering on it takes the ack's delivery off the
   // step's critical path; a dropped frame sends no pose, and then the ack decides.
