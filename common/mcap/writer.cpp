@@ -27,7 +27,8 @@ bool Writer::is_open() const {
 }
 
 void Writer::require_open(const char* what) const {
-  if (file_ == nullptr) throw std::logic_error(std::string("mcap::Writer::") + what + " called on a writer that is not open");
+  if (file_ == nullptr)
+    throw std::logic_error(std::string("mcap::Writer::") + what + " called on a writer that is not open");
 }
 
 void Writer::open(const std::filesystem::path& path, WriterOptions options) {
@@ -47,6 +48,8 @@ void Writer::open(const std::filesystem::path& path, WriterOptions options) {
   chunk_indexes_.clear();
   metadata_indexes_.clear();
   chunk_ = {};
+  // A message may take a chunk past chunk_size; room for a typical one more avoids a regrowth.
+  chunk_.records.reserve(static_cast<size_t>(std::min<uint64_t>(options_.chunk_size, 64u << 20)) + 4096);
 
   Bytes start(detail::kMagic.begin(), detail::kMagic.end());
   detail::append_header(start, {options_.profile, options_.library});
@@ -55,10 +58,12 @@ void Writer::open(const std::filesystem::path& path, WriterOptions options) {
 
 void Writer::emit(const Bytes& bytes, bool data_section) {
   if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
-    throw std::runtime_error(path_.string() + ": write failed at offset " + std::to_string(position_) + ": " + std::strerror(errno));
+    throw std::runtime_error(path_.string() + ": write failed at offset " + std::to_string(position_) + ": " +
+                             std::strerror(errno));
   }
   // Flushing here is what lets a killed writer leave every completed record readable.
-  if (std::fflush(file_) != 0) throw std::runtime_error(path_.string() + ": flush failed: " + std::strerror(errno));
+  if (std::fflush(file_) != 0)
+    throw std::runtime_error(path_.string() + ": flush failed: " + std::strerror(errno));
   if (data_section) data_crc_ = detail::crc32_update(data_crc_, bytes);
   position_ += bytes.size();
 }
@@ -66,7 +71,8 @@ void Writer::emit(const Bytes& bytes, bool data_section) {
 uint16_t Writer::add_schema(std::string name, std::string encoding, std::string data) {
   std::lock_guard lock(mutex_);
   require_open("add_schema");
-  if (schemas_.size() >= std::numeric_limits<uint16_t>::max()) throw std::length_error("mcap::Writer: too many schemas");
+  if (schemas_.size() >= std::numeric_limits<uint16_t>::max())
+    throw std::length_error("mcap::Writer: too many schemas");
   Schema s{static_cast<uint16_t>(schemas_.size() + 1), std::move(name), std::move(encoding), std::move(data)};
   Bytes record;
   detail::append_schema(record, s);
@@ -80,11 +86,14 @@ uint16_t Writer::add_channel(uint16_t schema_id, std::string topic, std::string 
   std::lock_guard lock(mutex_);
   require_open("add_channel");
   if (schema_id != 0 && schemas_.count(schema_id) == 0) {
-    throw std::invalid_argument("mcap::Writer::add_channel(" + topic + "): unknown schema id " + std::to_string(schema_id));
+    throw std::invalid_argument("mcap::Writer::add_channel(" + topic + "): unknown schema id " +
+                                std::to_string(schema_id));
   }
-  if (channels_.size() >= std::numeric_limits<uint16_t>::max()) throw std::length_error("mcap::Writer: too many channels");
+  if (channels_.size() >= std::numeric_limits<uint16_t>::max())
+    throw std::length_error("mcap::Writer: too many channels");
   // Channel ids start at 1 so that 0 never appears as a valid id in tools that treat it as unset.
-  Channel c{static_cast<uint16_t>(channels_.size() + 1), schema_id, std::move(topic), std::move(message_encoding), std::move(metadata)};
+  Channel c{static_cast<uint16_t>(channels_.size() + 1), schema_id, std::move(topic),
+            std::move(message_encoding), std::move(metadata)};
   Bytes record;
   detail::append_channel(record, c);
   emit(record);
@@ -99,11 +108,12 @@ void Writer::write(uint16_t channel_id, uint32_t sequence, uint64_t log_time_ns,
   if (channels_.count(channel_id) == 0) {
     throw std::invalid_argument("mcap::Writer::write: unknown channel id " + std::to_string(channel_id));
   }
-  if (data == nullptr && size != 0) throw std::invalid_argument("mcap::Writer::write: null data with non-zero size");
+  if (data == nullptr && size != 0)
+    throw std::invalid_argument("mcap::Writer::write: null data with non-zero size");
   const uint64_t offset = chunk_.records.size();
   MessageView m{channel_id, sequence, log_time_ns, publish_time_ns, std::span<const std::byte>(data, size)};
   detail::append_message(chunk_.records, m);
-  if (chunk_.index.empty()) {
+  if (chunk_.messages++ == 0) {
     chunk_.start_time = log_time_ns;
     chunk_.end_time = log_time_ns;
   }
@@ -142,8 +152,8 @@ void Writer::finish_chunk() {
 }
 
 void Writer::flush_chunk() {
-  if (chunk_.index.empty()) return;
-  const Bytes compressed = detail::compress(options_.compression, chunk_.records);
+  if (chunk_.messages == 0) return;
+  const std::span<const std::byte> compressed = compressor_.compress(options_.compression, chunk_.records);
 
   ChunkIndex index;
   index.message_start_time = chunk_.start_time;
@@ -153,7 +163,8 @@ void Writer::flush_chunk() {
   index.compressed_size = compressed.size();
   index.uncompressed_size = chunk_.records.size();
 
-  Bytes out;
+  Bytes& out = chunk_record_;
+  out.clear();
   detail::append_record(out, detail::kChunk, [&](detail::ByteWriter& w) {
     w.u64(index.message_start_time);
     w.u64(index.message_end_time);
@@ -167,8 +178,10 @@ void Writer::flush_chunk() {
 
   const size_t index_start = out.size();
   for (auto& [channel, entries] : chunk_.index) {
+    if (entries.empty()) continue;
     // Readers merge by time; keep each channel's entries sorted even if log times went backwards.
-    std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::stable_sort(entries.begin(), entries.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     index.message_index_offsets[channel] = position_ + out.size();
     detail::append_record(out, detail::kMessageIndex, [&](detail::ByteWriter& w) {
       w.u16(channel);
@@ -185,7 +198,9 @@ void Writer::flush_chunk() {
   emit(out);
   chunk_indexes_.push_back(std::move(index));
   ++stats_.chunk_count;
-  chunk_ = {};
+  chunk_.records.clear();
+  chunk_.messages = 0;
+  for (auto& [channel, entries] : chunk_.index) entries.clear();
 }
 
 void Writer::close() {
@@ -206,12 +221,18 @@ void Writer::close() {
       write_records();
       if (tail.size() > start) groups.push_back({opcode, position_ + start, tail.size() - start});
     };
-    group(detail::kSchema, [&] { for (const auto& [id, s] : schemas_) detail::append_schema(tail, s); });
-    group(detail::kChannel, [&] { for (const auto& [id, c] : channels_) detail::append_channel(tail, c); });
+    group(detail::kSchema, [&] {
+      for (const auto& [id, s] : schemas_) detail::append_schema(tail, s);
+    });
+    group(detail::kChannel, [&] {
+      for (const auto& [id, c] : channels_) detail::append_channel(tail, c);
+    });
     stats_.schema_count = static_cast<uint16_t>(schemas_.size());
     stats_.channel_count = static_cast<uint32_t>(channels_.size());
     group(detail::kStatistics, [&] { detail::append_statistics(tail, stats_); });
-    group(detail::kChunkIndex, [&] { for (const auto& c : chunk_indexes_) detail::append_chunk_index(tail, c); });
+    group(detail::kChunkIndex, [&] {
+      for (const auto& c : chunk_indexes_) detail::append_chunk_index(tail, c);
+    });
     group(detail::kMetadataIndex, [&] {
       for (const auto& m : metadata_indexes_) detail::append_metadata_index(tail, m);
     });
@@ -233,7 +254,8 @@ void Writer::close() {
     throw;
   }
   file_ = nullptr;
-  if (std::fclose(f) != 0) throw std::runtime_error(path_.string() + ": close failed: " + std::strerror(errno));
+  if (std::fclose(f) != 0)
+    throw std::runtime_error(path_.string() + ": close failed: " + std::strerror(errno));
 }
 
 }  // namespace pf::mcap

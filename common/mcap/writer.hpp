@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mcap/compression.hpp"
 #include "mcap/types.hpp"
 
 namespace pf::mcap {
@@ -51,11 +52,14 @@ class Writer {
   bool is_open() const;
 
  private:
+  // Kept from chunk to chunk with its capacity: a recorder's chunks then cost no allocation.
   struct OpenChunk {
     std::vector<std::byte> records;
     uint64_t start_time = 0;
     uint64_t end_time = 0;
-    std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> index;  // channel -> (log_time, offset)
+    uint64_t messages = 0;
+    // channel -> (log_time, offset); a channel without messages in this chunk has an empty list
+    std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> index;
   };
 
   void require_open(const char* what) const;
@@ -74,6 +78,8 @@ class Writer {
   std::vector<ChunkIndex> chunk_indexes_;
   std::vector<MetadataIndex> metadata_indexes_;
   OpenChunk chunk_;
+  detail::Compressor compressor_;
+  std::vector<std::byte> chunk_record_;  // the Chunk record and its indexes, reused likewise
 };
 
 }  // namespace pf::mcap

@@ -2,6 +2,7 @@
 
 #include <thread>
 
+#include "mcap/compression.hpp"
 #include "mcap_test_support.hpp"
 
 namespace pf::mcap::test {
@@ -52,12 +53,33 @@ INSTANTIATE_TEST_SUITE_P(AllCompressions, RoundTrip,
                          ::testing::Values(Compression::None, Compression::Zstd, Compression::Lz4),
                          [](const auto& info) {
                            switch (info.param) {
-                             case Compression::None: return std::string("None");
-                             case Compression::Zstd: return std::string("Zstd");
-                             case Compression::Lz4: return std::string("Lz4");
+                             case Compression::None:
+                               return std::string("None");
+                             case Compression::Zstd:
+                               return std::string("Zstd");
+                             case Compression::Lz4:
+                               return std::string("Lz4");
                            }
                            return std::string("Unknown");
                          });
+
+TEST_P(RoundTrip, AKeptCompressorGivesTheBytesOfAFreshOneChunkAfterChunk) {
+  // Large, small, empty, then large again: the kept buffer is bigger than the output each time
+  // but one, and must never leak a byte of an earlier chunk.
+  detail::Compressor kept;
+  uint32_t seed = 7;
+  for (const size_t size : {size_t{300'000}, size_t{5'000}, size_t{0}, size_t{1'000'000}, size_t{17}}) {
+    detail::Bytes input(size);
+    for (auto& b : input) {
+      seed = seed * 1664525u + 1013904223u;
+      b = static_cast<std::byte>((seed >> 24) % 16);  // compressible, not trivially
+    }
+    const detail::Bytes fresh = detail::compress(GetParam(), input);
+    const auto view = kept.compress(GetParam(), input);
+    ASSERT_EQ(detail::Bytes(view.begin(), view.end()), fresh) << size << " bytes";
+    EXPECT_EQ(detail::decompress(compression_name(GetParam()), view, size, 0), input) << size << " bytes";
+  }
+}
 
 TEST(Writer, EmptyFileIsValid) {
   TempDir dir;
@@ -180,7 +202,8 @@ TEST(Reader, FileWithoutSummaryIsIndexedByScanning) {
   for (size_t i = 0; i < rebuilt.chunk_indexes.size(); ++i) {
     EXPECT_EQ(rebuilt.chunk_indexes[i].chunk_start_offset, expected.chunk_indexes[i].chunk_start_offset);
     EXPECT_EQ(rebuilt.chunk_indexes[i].chunk_length, expected.chunk_indexes[i].chunk_length);
-    EXPECT_EQ(rebuilt.chunk_indexes[i].message_index_offsets, expected.chunk_indexes[i].message_index_offsets);
+    EXPECT_EQ(rebuilt.chunk_indexes[i].message_index_offsets,
+              expected.chunk_indexes[i].message_index_offsets);
     EXPECT_EQ(rebuilt.chunk_indexes[i].message_index_length, expected.chunk_indexes[i].message_index_length);
   }
 }
