@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/wakeup_tally.hpp"
+
 namespace pf::sim {
 namespace {
 
@@ -57,6 +59,37 @@ TEST(CommandLatency, LongLatenciesLandInCoarseBinsAndTheMaximumStaysExact) {
     three.answered(k * kPeriod, 12'345'000);
   }
   EXPECT_DOUBLE_EQ(three.summary().p50_us, 12'300.0) << "100 us bins above 10 ms";
+}
+
+TEST(WakeupTally, AWakeUpThreeAndAHalfPeriodsLateLosesThreeAndTheCatchUpNoMore) {
+  // Periods due every kPeriod from 0; the loop wakes 10 us late, except for period 10, which it
+  // wakes for 3.5 periods late; it then runs the overdue ones back to back, as pf-plant does.
+  WakeupTally tally(kPeriod);
+  const int64_t p = static_cast<int64_t>(kPeriod);
+  for (uint64_t k = 0; k < 10; ++k)
+    tally.woke(k, static_cast<int64_t>(k) * p, static_cast<int64_t>(k) * p + 10'000);
+  const int64_t stalled_until = 10 * p + 7 * p / 2;
+  for (uint64_t k = 10; k < 14; ++k)
+    tally.woke(k, static_cast<int64_t>(k) * p, stalled_until + static_cast<int64_t>(k - 10));
+  for (uint64_t k = 14; k < 20; ++k)
+    tally.woke(k, static_cast<int64_t>(k) * p, static_cast<int64_t>(k) * p + 10'000);
+  const auto s = tally.summary();
+  EXPECT_EQ(s.answered, 20u);
+  EXPECT_EQ(s.missed, 3u)
+      << "10, 11 and 12 find their successor out; 13 is answered half a period late, in time";
+  EXPECT_EQ(s.longest_missed_streak, 3u);
+  EXPECT_NEAR(s.max_us, 3.5 * static_cast<double>(kPeriod) * 1e-3, 0.01);
+  EXPECT_DOUBLE_EQ(s.p50_us, 10.0);
+}
+
+TEST(WakeupTally, OnTimeWakeUpsLoseNothing) {
+  WakeupTally tally(kPeriod);
+  for (uint64_t k = 0; k < 1000; ++k) {
+    const int64_t due = static_cast<int64_t>(k * kPeriod);
+    tally.woke(k, due, due + static_cast<int64_t>(kPeriod) - 1);  // a nanosecond before the next is due
+  }
+  EXPECT_EQ(tally.summary().missed, 0u);
+  EXPECT_EQ(tally.summary().answered, 1000u);
 }
 
 }  // namespace
