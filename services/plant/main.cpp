@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
       "The vehicle rests on the ground (z = 0) until thrust exceeds its weight.\n"
       "In lockstep mode it is the clock: a step advances only after the sensors acknowledged it and\n"
       "the controller answered it, and it arms itself at the first ready command (lockstep.arm_at_start).\n"
-      "In realtime mode it steps on the wall clock and never waits; arm it with pf-vehicle-ctl arm.",
+      "In realtime mode it steps on the wall clock and never waits (but for --wait-for at the start);\n"
+      "arm it with pf-vehicle-ctl arm.",
       "pf-plant"};
   pf::dds::add_common_options(app, common);
   std::string clock, profile, noise, wait_for, end_ack_from, fault, lookahead, sensors;
@@ -35,7 +36,10 @@ int main(int argc, char** argv) {
   app.add_option("--noise", noise, "IMU noise: none | paper")->check(CLI::IsMember({"none", "paper"}));
   app.add_option("--seed", seed, "Noise seed");
   app.add_option("--duration", duration, "Simulated duration [s]; realtime: 0 = until stopped");
-  app.add_option("--wait-for", wait_for, "Lockstep: comma-separated nodes that must be READY before t = 0");
+  app.add_option("--wait-for", wait_for,
+                 "Comma-separated nodes that must be READY before t = 0. Lockstep: default\n"
+                 "pf-controller,pf-mocap,pf-setpoint. Realtime: none unless given; given (e.g. pf-logger),\n"
+                 "the first step waits for them, so a recorder holds the flight from its first sample");
   app.add_option(
       "--sensors", sensors,
       "Lockstep: comma-separated ack names of the sensors the clock asks (default mocap,setpoint;\n"
@@ -67,7 +71,10 @@ int main(int argc, char** argv) {
         if (!item.empty()) out.push_back(item);
       return out;
     };
-    if (!wait_for.empty()) config.wait_for = split(wait_for);
+    if (!wait_for.empty()) {
+      config.wait_for = split(wait_for);
+      if (config.clock == pf::service::ClockMode::Realtime) config.realtime_wait_for = config.wait_for;
+    }
     if (!end_ack_from.empty()) config.end_ack_from = split(end_ack_from);
     if (!sensors.empty()) {
       config.lockstep_sensors = split(sensors);

@@ -268,18 +268,22 @@ int PlantNode::run() {
   return config_.clock == service::ClockMode::Lockstep ? run_lockstep() : run_realtime();
 }
 
-int PlantNode::run_lockstep() {
+bool PlantNode::wait_for_peers(const std::vector<std::string>& nodes, const char* mode) {
+  spdlog::info("{}: waiting for {} peer(s) to be ready", mode, nodes.size());
   std::vector<std::string> missing;
-  spdlog::info("lockstep: waiting for {} peer(s) to be ready", config_.wait_for.size());
-  if (!peers_.wait_ready(config_.wait_for,
-                         std::chrono::milliseconds(static_cast<int64_t>(config_.start_timeout_s * 1000)),
+  if (!peers_.wait_ready(nodes, std::chrono::milliseconds(static_cast<int64_t>(config_.start_timeout_s * 1000)),
                          &missing)) {
-    if (dds::StopSignal::requested()) return 0;
+    if (dds::StopSignal::requested()) return false;
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    throw std::runtime_error("lockstep: peers not ready after " + std::to_string(config_.start_timeout_s) +
-                             " s: " + list);
+    throw std::runtime_error(std::string(mode) + ": peers not ready after " +
+                             std::to_string(config_.start_timeout_s) + " s: " + list);
   }
+  return true;
+}
+
+int PlantNode::run_lockstep() {
+  if (!wait_for_peers(config_.wait_for, "lockstep")) return 0;
   const uint64_t steps = timing_.steps_for(config_.duration_s);
   spdlog::info("lockstep: {} steps of {} ns ({} s simulated)", steps, timing_.attitude_period_ns,
                config_.duration_s);
@@ -487,6 +491,7 @@ std::string PlantNode::lockstep_waits_for() const {
 }
 
 int PlantNode::run_realtime() {
+  if (!config_.realtime_wait_for.empty() && !wait_for_peers(config_.realtime_wait_for, "realtime")) return 0;
   const uint64_t steps = config_.duration_s > 0.0 ? timing_.steps_for(config_.duration_s) : UINT64_MAX;
   const auto period = std::chrono::nanoseconds(timing_.attitude_period_ns);
   auto next = std::chrono::steady_clock::now();

@@ -50,6 +50,8 @@ class PlantNode {
   // The sensors that may publish at this step (all without lookahead): they get a sensing round.
   // With mutex_ held.
   std::vector<std::string> sensors_to_ask(uint64_t stamp_ns) const;
+  // Until every listed peer is READY; false on a stop request, throws after start_timeout_s.
+  bool wait_for_peers(const std::vector<std::string>& nodes, const char* mode);
   bool wait_for_acks(uint64_t step, const std::vector<std::string>& nodes, bool resend_clock = true);
 
   // Lockstep: the run in flight. Whichever thread brings the last answer a step waits for (a DDS

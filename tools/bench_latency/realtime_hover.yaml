@@ -15,7 +15,10 @@ arm: {when: ready, timeout_s: 30}
 processes:
   - name: logger
     exec: pf-logger
-    args: ["--clock", "realtime", "--format", "mcap"]
+    # READY once it reads every flight topic; the plant waits for that, so the recording holds the
+    # flight from the plant's first sample.
+    args: ["--clock", "realtime", "--format", "mcap",
+           "--ready-topics", "pf/sim/truth,pf/vehicle/imu,pf/vehicle/status,pf/vehicle/command,pf/controller/status,pf/mocap/pose,pf/setpoint"]
   - name: controller
     exec: pf-controller
     args: ["--clock", "realtime", "--profile", "${profile}"]
@@ -32,5 +35,6 @@ processes:
     exec: pf-plant
     config: ../../services/plant/plant.yaml
     required: true
-    args: ["--clock", "realtime", "--profile", "${profile}", "--attitude-rate", "${rate}", "--duration", "${duration}"]
+    args: ["--clock", "realtime", "--profile", "${profile}", "--attitude-rate", "${rate}", "--duration", "${duration}",
+           "--wait-for", "pf-logger,pf-controller,pf-mocap"]
     env: {PF_RT_FIFO_PRIORITY: "${rt_priority}", PF_RT_LOCK_MEMORY: "${rt_lock}"}
