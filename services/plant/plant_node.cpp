@@ -271,13 +271,13 @@ int PlantNode::run() {
 bool PlantNode::wait_for_peers(const std::vector<std::string>& nodes, const char* mode) {
   spdlog::info("{}: waiting for {} peer(s) to be ready", mode, nodes.size());
   std::vector<std::string> missing;
-  if (!peers_.wait_ready(nodes, std::chrono::milliseconds(static_cast<int64_t>(config_.start_timeout_s * 1000)),
-                         &missing)) {
+  if (!peers_.wait_ready(
+          nodes, std::chrono::milliseconds(static_cast<int64_t>(config_.start_timeout_s * 1000)), &missing)) {
     if (dds::StopSignal::requested()) return false;
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    throw std::runtime_error(std::string(mode) + ": peers not ready after " +
-                             std::to_string(config_.start_timeout_s) + " s: " + list);
+    throw std::runtime_error(
+        fmt::format("{}: peers not ready after {:g} s: {}", mode, config_.start_timeout_s, list));
   }
   return true;
 }
