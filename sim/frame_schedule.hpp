@@ -13,6 +13,8 @@ class FrameSchedule {
   explicit FrameSchedule(uint64_t period_ns);  // throws std::invalid_argument on 0
 
   bool due(uint64_t stamp_ns) const { return stamp_ns >= next_ns_; }
+  // The frame time the next frame is taken at (or at the first step after).
+  uint64_t next_ns() const { return next_ns_; }
   // Takes the frame at stamp_ns (where due); the next is due at the first grid time after it.
   void take(uint64_t stamp_ns) { next_ns_ = (stamp_ns / period_ns_ + 1) * period_ns_; }
 

@@ -13,26 +13,6 @@ namespace {
 constexpr int kZstdLevel = 3;  // zstd's default: fast enough for live logging, good ratio
 constexpr size_t kInitialOutput = 64 * 1024;
 
-Bytes compress_zstd(std::span<const std::byte> input) {
-  Bytes out(ZSTD_compressBound(input.size()));
-  const size_t n = ZSTD_compress(out.data(), out.size(), input.data(), input.size(), kZstdLevel);
-  if (ZSTD_isError(n))
-    throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
-  out.resize(n);
-  return out;
-}
-
-Bytes compress_lz4(std::span<const std::byte> input) {
-  LZ4F_preferences_t prefs{};
-  prefs.frameInfo.contentSize = input.size();
-  Bytes out(LZ4F_compressFrameBound(input.size(), &prefs));
-  const size_t n = LZ4F_compressFrame(out.data(), out.size(), input.data(), input.size(), &prefs);
-  if (LZ4F_isError(n))
-    throw std::runtime_error(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));
-  out.resize(n);
-  return out;
-}
-
 // Drives a streaming decoder into a buffer that doubles on demand, capped at the declared size.
 // `step(dst, dst_capacity, produced, consumed)` returns true once the stream is complete.
 template <class Step>
@@ -168,15 +148,9 @@ std::span<const std::byte> Compressor::compress(Compression compression, std::sp
 }
 
 Bytes compress(Compression compression, std::span<const std::byte> input) {
-  switch (compression) {
-    case Compression::None:
-      return Bytes(input.begin(), input.end());
-    case Compression::Zstd:
-      return compress_zstd(input);
-    case Compression::Lz4:
-      return compress_lz4(input);
-  }
-  throw std::invalid_argument("unknown compression enum value");
+  Compressor once;
+  const std::span<const std::byte> out = once.compress(compression, input);
+  return Bytes(out.begin(), out.end());
 }
 
 Bytes decompress(std::string_view compression, std::span<const std::byte> input, uint64_t declared_size,

@@ -9,11 +9,9 @@
 
 namespace pf::mcap::detail {
 
-Bytes compress(Compression compression, std::span<const std::byte> input);
-
-// compress() for a writer that compresses chunk after chunk: the zstd context and the output
-// buffer are kept, so a chunk costs no allocation and touches no fresh page (on a VM each one
-// a trap, and freed megabytes make the recorder's RSS swing). Output bytes as compress().
+// For a writer that compresses chunk after chunk: the zstd context and the output buffer are
+// kept, so a chunk costs no allocation and touches no fresh page (on a VM each one a trap, and
+// freed megabytes make the recorder's RSS swing). A kept one gives the bytes of a fresh one.
 class Compressor {
  public:
   Compressor();
@@ -28,6 +26,9 @@ class Compressor {
   std::unique_ptr<ZstdContext> zstd_;
   Bytes out_;
 };
+
+// One chunk through a fresh Compressor, for callers that compress once.
+Bytes compress(Compression compression, std::span<const std::byte> input);
 
 // Decompresses chunk records. Memory grows with the output actually produced and never beyond
 // `declared_size`, so a corrupt size field cannot trigger a huge allocation. Throws FormatError

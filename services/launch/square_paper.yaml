@@ -2,6 +2,8 @@
 #   tools/launch services/launch/square_paper.yaml [--var noise=paper] [--var seed=N] [--domain N]
 # The plant starts the clock once every other process reports READY and ends the run after 25 s
 # simulated, once the logger has confirmed it holds every sample; the launcher then stops the rest.
+# Without the recorder (tools/bench-stack --recorder off):
+#   --omit logger --var plant_waits_for=pf-controller,pf-mocap,pf-setpoint --var end_ack_from=
 name: square-paper
 domain: 0
 vehicle: 1
@@ -11,6 +13,8 @@ vars:
   seed: "1"
   duration: "25"
   lookahead: "on"    # off: a sensing round at every step (for tools/bench-stack's comparison)
+  plant_waits_for: pf-controller,pf-mocap,pf-setpoint,pf-logger   # READY before the first step
+  end_ack_from: logger   # confirms the END once it holds everything, and paces the plant (empty: none)
 processes:
   - name: logger
     exec: pf-logger
@@ -32,5 +36,5 @@ processes:
     config: ../plant/plant.yaml
     required: true
     args: ["--clock", "lockstep", "--profile", "${profile}", "--noise", "${noise}", "--seed", "${seed}",
-           "--duration", "${duration}", "--wait-for", "pf-controller,pf-mocap,pf-setpoint,pf-logger",
-           "--end-ack-from", "logger", "--lookahead", "${lookahead}"]
+           "--duration", "${duration}", "--wait-for", "${plant_waits_for}",
+           "--end-ack-from", "${end_ack_from}", "--lookahead", "${lookahead}"]

@@ -8,6 +8,7 @@ sim:
   seed: 1
   latency_s: 0
   dropout_probability: 0
+  sleep_between_frames: true   # realtime: sleep from one frame's truth to shortly before the next's
 # Real systems (realtime only): which rigid body is which vehicle, and the system's axes.
 bodies:                # empty: one body named vehicle<ID> for --vehicle
   - {name: vehicle1, vehicle: 1}

@@ -33,12 +33,13 @@ MocapConfig read(const config::Node& root) {
   root.read("rate_hz", c.rate_hz, {0.0, 1e5});
   if (root.has("sim")) {
     const auto s = root.child("sim");
-    s.require_keys_within({"noise", "seed", "latency_s", "dropout_probability"});
+    s.require_keys_within({"noise", "seed", "latency_s", "dropout_probability", "sleep_between_frames"});
     s.read_choice("noise", c.sim.noise, {"none", "ideal", "paper"});
     if (c.sim.noise == "ideal") c.sim.noise = "none";
     s.read("seed", c.sim.seed);
     s.read("latency_s", c.sim.latency_s, {0.0, 10.0});
     s.read("dropout_probability", c.sim.dropout_probability, {0.0, 1.0});
+    s.read("sleep_between_frames", c.sim.sleep_between_frames);
   }
   if (root.has("bodies")) {
     const auto list = root.child("bodies");

@@ -13,6 +13,9 @@ struct SimBackendConfig {
   uint64_t seed = 1;
   double latency_s = 0.0;            // each pose reports the truth this long ago
   double dropout_probability = 0.0;  // a frame is lost with this probability (seeded)
+  // Realtime: the truth reader sleeps between frames (sim::FrameNap) instead of waking at every
+  // plant step. Off: woken for every sample, as in lockstep.
+  bool sleep_between_frames = true;
 };
 
 struct MockConfig {

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <thread>
 
 #include "control/pbc_config.hpp"
 #include "lockstep/lookahead.hpp"
@@ -37,10 +38,20 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
   };
   const bool at_answered_steps =
       config_.clock == service::ClockMode::Lockstep && config_.sim.latency_s == 0.0 && skips_steps();
+  // Lockstep never sleeps: the next truth sample comes once this sensor has answered.
+  const bool naps = config_.clock == service::ClockMode::Realtime && config_.sim.sleep_between_frames;
   truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
       at_answered_steps ? dds::kLockstepTruth : dds::kSimTruth,
-      [this](const pf::msg::SimTruth& t) {
-        if (t.vehicle_id() == vehicle_) dispatch_.run([&] { on_truth_sample(t); });
+      [this, naps](const pf::msg::SimTruth& t) {
+        if (t.vehicle_id() != vehicle_) return;
+        std::chrono::nanoseconds sleep{0};
+        dispatch_.run([&] {
+          on_truth_sample(t);
+          if (naps) sleep = nap_after(t);
+        });
+        // On the receive thread, outside the dispatch lock and touching nothing of this object:
+        // the samples meanwhile wait in the socket.
+        if (sleep > std::chrono::nanoseconds(0)) std::this_thread::sleep_for(sleep);
       },
       qos);
   if (config_.clock == service::ClockMode::Lockstep) {
@@ -71,6 +82,13 @@ void SimBackend::volunteer(const pf::msg::SimTruth& truth) {
   acked_step_ = truth.step();
   acked_stamp_ = truth.stamp_ns();
   ack(acked_step_, acked_stamp_, sink_->published());
+}
+
+std::chrono::nanoseconds SimBackend::nap_after(const pf::msg::SimTruth& truth) {
+  // The next frame measures the truth of its frame time, which arrives latency_s later.
+  const uint64_t latency_ns = static_cast<uint64_t>(std::llround(config_.sim.latency_s * 1e9));
+  return nap_.after(truth.stamp_ns(), static_cast<int64_t>(service::monotonic_ns()),
+                    frames_.next_ns() + latency_ns);
 }
 
 void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {

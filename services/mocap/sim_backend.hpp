@@ -9,6 +9,7 @@
 #include "dds/app.hpp"
 #include "mocap/mocap_backend.hpp"
 #include "mocap/mocap_config.hpp"
+#include "sim/frame_nap.hpp"
 #include "sim/frame_schedule.hpp"
 #include "sim/measurement.hpp"
 #include "support/fault.hpp"
@@ -31,6 +32,7 @@ class SimBackend final : public MocapBackend {
   void volunteer(const pf::msg::SimTruth& truth);
   void on_truth(const pf::msg::SimTruth& truth, PoseSink& sink);
   void ack(uint64_t step, uint64_t stamp_ns, uint64_t published);
+  std::chrono::nanoseconds nap_after(const pf::msg::SimTruth& truth);
 
   MocapConfig config_;
   uint32_t vehicle_;
@@ -54,6 +56,7 @@ class SimBackend final : public MocapBackend {
   uint64_t last_truth_step_ = UINT64_MAX;
   uint64_t frame_ = 0;
   sim::FrameSchedule frames_;
+  sim::FrameNap nap_{std::chrono::milliseconds(50)};
   service::Fault fault_;
   bool fault_logged_ = false;
   std::optional<MocapSample> frozen_;

@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
       return out;
     };
     if (!wait_for.empty()) {
-      config.wait_for = split(wait_for);
-      if (config.clock == pf::service::ClockMode::Realtime) config.realtime_wait_for = config.wait_for;
+      (config.clock == pf::service::ClockMode::Realtime ? config.realtime_wait_for : config.wait_for) =
+          split(wait_for);
     }
     if (!end_ack_from.empty()) config.end_ack_from = split(end_ack_from);
     if (!sensors.empty()) {

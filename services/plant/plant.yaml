@@ -18,6 +18,8 @@ lockstep:
   arm_at_start: true                     # arm at the first command the controller sends ready (deterministic)
   start_timeout_s: 60
   step_timeout_s: 20
+realtime:
+  wait_for: []                           # READY before the first step (e.g. [pf-logger]); none: a vehicle waits for nobody
 ground: {enabled: true, height_m: 0}   # the vehicle rests on z = height_m until thrust exceeds its weight
 safety:                      # the vehicle base's checks, the same for every backend (vehicle time)
   command_timeout_s: 0.05    # a command answering an older state is refused; none accepted for this long: motors cut

@@ -37,8 +37,8 @@ PlantConfig load_plant_config(const std::string& path) {
   if (path.empty()) return c;
   const config::Node root = config::Node::load_file(path);
   root.require_keys_within({"clock", "profile", "rates", "plant_substeps", "duration_s", "vehicle",
-                            "actuator_limits", "initial", "noise", "seed", "lockstep", "ground", "safety",
-                            "status_period_s"});
+                            "actuator_limits", "initial", "noise", "seed", "lockstep", "realtime", "ground",
+                            "safety", "status_period_s"});
   std::string clock = service::to_string(c.clock);
   root.read_choice("clock", clock, {"lockstep", "realtime"});
   c.clock = service::parse_clock_mode(clock);
@@ -109,6 +109,11 @@ PlantConfig load_plant_config(const std::string& path) {
     l.read("recorder_window_steps", c.recorder_window_steps);
     l.read("start_timeout_s", c.start_timeout_s, positive);
     l.read("step_timeout_s", c.step_timeout_s, positive);
+  }
+  if (root.has("realtime")) {
+    const auto r = root.child("realtime");
+    r.require_keys_within({"wait_for"});
+    c.realtime_wait_for = read_names(r, "wait_for", c.realtime_wait_for);
   }
   if (c.safety.disarm_after_stale_s < c.safety.command_timeout_s) {
     root.child("safety").fail("disarm_after_stale_s must not be shorter than command_timeout_s");

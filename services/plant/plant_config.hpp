@@ -32,8 +32,8 @@ struct PlantConfig {
   // sensing round; off, every step gets one (for comparison in benchmarks).
   bool lookahead = true;
   std::vector<std::string> wait_for = {"pf-controller", "pf-mocap", "pf-setpoint"};
-  // Realtime: the nodes that must be READY before the first step (--wait-for given in realtime;
-  // by default none: a vehicle does not wait for its ground station).
+  // Realtime: the nodes that must be READY before the first step (realtime.wait_for, or
+  // --wait-for in realtime); by default none: a vehicle does not wait for its ground station.
   std::vector<std::string> realtime_wait_for;
   std::vector<std::string> end_ack_from;  // lockstep peers that must confirm the end (the logger)
   // Lockstep: the plant never runs more than this many steps ahead of what the end_ack_from

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "sim/periodic_schedule.hpp"
 #include "support/clock_qos.hpp"
 #include "support/lockstep_ack.hpp"
 #include "support/msg_convert.hpp"
@@ -493,9 +494,8 @@ std::string PlantNode::lockstep_waits_for() const {
 int PlantNode::run_realtime() {
   if (!config_.realtime_wait_for.empty() && !wait_for_peers(config_.realtime_wait_for, "realtime")) return 0;
   const uint64_t steps = config_.duration_s > 0.0 ? timing_.steps_for(config_.duration_s) : UINT64_MAX;
-  const auto period = std::chrono::nanoseconds(timing_.attitude_period_ns);
-  auto next = std::chrono::steady_clock::now();
-  uint64_t overruns = 0;
+  sim::PeriodicSchedule schedule(std::chrono::nanoseconds(timing_.attitude_period_ns),
+                                 std::chrono::steady_clock::now());
   spdlog::info("realtime: stepping at {} Hz; the vehicle rests on the ground until it is armed and commanded",
                1e9 / timing_.attitude_period_ns);
   for (uint64_t k = 0; k < steps && !dds::StopSignal::requested(); ++k) {
@@ -504,15 +504,12 @@ int PlantNode::run_realtime() {
     step_vehicle(k);
     // What this step's staleness check found (commands late, a cut) goes out now, not a step later.
     publish_status(timing_.stamp_ns(k), false);
-    next += period;
-    const auto now = std::chrono::steady_clock::now();
-    if (now > next + 10 * period) {
-      if (overruns++ % 100 == 0)
-        spdlog::warn("realtime: step {} late by {} us (overrun #{})", k,
-                     std::chrono::duration_cast<std::chrono::microseconds>(now - next).count(), overruns);
-      next = now;  // never try to catch up in a burst
+    if (const auto late = schedule.advance(std::chrono::steady_clock::now());
+        late && schedule.overruns() % 100 == 1) {
+      spdlog::warn("realtime: step {} late by {} us (overrun #{})", k,
+                   std::chrono::duration_cast<std::chrono::microseconds>(*late).count(), schedule.overruns());
     }
-    if (dds::StopSignal::wait_for(next - std::chrono::steady_clock::now())) break;
+    if (dds::StopSignal::wait_for(schedule.due() - std::chrono::steady_clock::now())) break;
   }
   const auto& plant = vehicle_.plant();
   spdlog::info("realtime run finished: {} touchdown(s), hardest {:.3f} m/s", plant.touchdowns(),

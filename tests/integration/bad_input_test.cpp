@@ -167,3 +167,25 @@ TEST(BadInput, ALockstepSensorListThatCannotWorkIsRefusedAtStart) {
           : read_file(dir / "mocap.err");
   EXPECT_NE(e.find("--lockstep-node: a lockstep node name has 1 to 64 characters"), std::string::npos) << e;
 }
+
+TEST(BadInput, ARealtimePlantHeldForAPeerThatNeverComesSaysWhoAndDoesNotFly) {
+  // realtime.wait_for from the config file, not only --wait-for: a launch file can hold the
+  // vehicle's first step for its recorder.
+  const auto dir = fresh_dir("realtime-wait-for");
+  write_file(dir / "plant.yaml", "realtime: {wait_for: [pf-ghost]}\nlockstep: {start_timeout_s: 1}\n");
+  const auto r = run(quote(bin("pf-plant")) + " --domain 145 --clock realtime --duration 5 --config " +
+                         quote((dir / "plant.yaml").string()),
+                     (dir / "err").string());
+  EXPECT_NE(r.exit_code, 0);
+  const std::string e = read_file(dir / "err");
+  EXPECT_NE(e.find("realtime: peers not ready after 1 s: pf-ghost"), std::string::npos) << e;
+  EXPECT_EQ(e.find("realtime: stepping at"), std::string::npos) << e;
+
+  write_file(dir / "typo.yaml", "realtime: {wait_fro: [pf-logger]}\n");
+  const auto t = run(quote(bin("pf-plant")) + " --domain 145 --clock realtime --config " +
+                         quote((dir / "typo.yaml").string()),
+                     (dir / "typo.err").string());
+  EXPECT_NE(t.exit_code, 0);
+  const std::string typo = read_file(dir / "typo.err");
+  EXPECT_NE(typo.find("realtime.wait_fro: unknown key"), std::string::npos) << typo;
+}

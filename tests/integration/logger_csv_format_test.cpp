@@ -204,5 +204,24 @@ TEST(TopicCodecTest, CdrBytesDeserializeToTheSameSample) {
   EXPECT_EQ(codec.vehicle_id(&truth), 3u);
 }
 
+TEST(TopicCodecTest, AKeptBufferGetsTheBytesOfAFreshOne) {
+  // The recorder hands the codec a buffer of an earlier, longer sample: nothing of it may stay.
+  TypedCodec<pf::msg::ControllerStatusPubSubType> codec("pf/controller/status");
+  pf::msg::ControllerStatus longer;
+  longer.mode_reason(std::string(150, 'x'));
+  longer.setpoint_source("mission");
+  pf::msg::ControllerStatus shorter;
+  shorter.vehicle_id(2);
+  shorter.thrust(4.2);
+  std::vector<std::uint8_t> kept;
+  codec.serialize_cdr_into(&longer, kept);
+  const std::size_t longer_size = kept.size();
+  codec.serialize_cdr_into(&shorter, kept);
+  EXPECT_LT(kept.size(), longer_size);
+  EXPECT_EQ(kept, codec.serialize_cdr(&shorter));
+  codec.serialize_cdr_into(&longer, kept);
+  EXPECT_EQ(kept, codec.serialize_cdr(&longer));
+}
+
 }  // namespace
 }  // namespace pf::logger

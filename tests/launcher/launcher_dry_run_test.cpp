@@ -103,5 +103,17 @@ TEST_F(DryRunTest, ConfigFallsBackToRoot) {
       << run.out;
 }
 
+TEST_F(DryRunTest, OmittedProcessesAreNotStartedAndAnUnknownNameIsRefused) {
+  const LauncherRun run = dry_run({"--omit", "tool"});
+  ASSERT_EQ(run.exit_status, 0) << run.err;
+  EXPECT_FALSE(line_of(run.out, "plant").empty()) << run.out;
+  EXPECT_TRUE(line_of(run.out, "tool").empty()) << run.out;
+
+  const LauncherRun typo = dry_run({"--omit", "logger"});
+  EXPECT_NE(typo.exit_status, 0);
+  EXPECT_NE(typo.err.find("--omit logger: no process of that name (plant, tool)"), std::string::npos)
+      << typo.err;
+}
+
 }  // namespace
 }  // namespace pf::launch::test

@@ -14,7 +14,9 @@ add_executable(pf_core_tests
   command_latency_test.cpp
   frame_schedule_test.cpp
   inline_dispatch_test.cpp
-  wake_batcher_test.cpp)
+  wake_batcher_test.cpp
+  periodic_schedule_test.cpp
+  frame_nap_test.cpp)
 target_link_libraries(pf_core_tests PRIVATE pf_sim pf_controller_core pf_vehicle pf_lockstep GTest::gtest_main pf_warnings)
 # support/inline_dispatch.hpp and logger/wake_batcher.hpp are header-only and DDS-free; the rest of
 # services/ is not.

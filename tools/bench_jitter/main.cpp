@@ -1,10 +1,9 @@
 // pf-bench-jitter: what the machine alone does to a periodic loop. It wakes every period on the
-// same clock, with the same wait and the same catch-up rule as pf-plant's realtime loop, and
-// answers each period at once, with no DDS and no other process. A wake-up a whole period late
-// leaves that period unanswered when the next one is due, and sim::CommandLatency counts it
-// just as pf-plant counts a missed period: so its missed periods and streaks are the floor
-// under any flight's on this machine, with the same scheduling (PF_RT_FIFO_PRIORITY and
-// PF_RT_LOCK_MEMORY, as for a service).
+// same clock, with the same wait and the same catch-up rule (sim::PeriodicSchedule) as pf-plant's
+// realtime loop, and answers each period at once, with no DDS and no other process. A wake-up a whole period
+// late leaves that period unanswered when the next one is due, and sim::CommandLatency counts it just as
+// pf-plant counts a missed period: so its missed periods and streaks are the floor under any flight's on this
+// machine, with the same scheduling (PF_RT_FIFO_PRIORITY and PF_RT_LOCK_MEMORY, as for a service).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -12,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dds/app.hpp"
+#include "sim/periodic_schedule.hpp"
 #include "sim/wakeup_tally.hpp"
 
 namespace {
@@ -26,17 +26,12 @@ int run(double period_us, double duration_s, const std::string& json_path) {
   const auto period = std::chrono::nanoseconds(static_cast<int64_t>(period_us * 1e3));
   const auto periods = static_cast<uint64_t>(duration_s * 1e6 / period_us);
   pf::sim::WakeupTally wakes(static_cast<uint64_t>(period.count()));
-  auto due = Clock::now();  // when period k is due: pf-plant's `next` before it adds a period
-  uint64_t overruns = 0;
+  pf::sim::PeriodicSchedule schedule(period, Clock::now());
   for (uint64_t k = 0; k < periods && !pf::dds::StopSignal::requested(); ++k) {
     const auto now = Clock::now();
-    wakes.woke(k, to_ns(due), to_ns(now));
-    due += period;
-    if (now > due + 10 * period) {
-      ++overruns;
-      due = now;  // pf-plant's rule: never catch up in a burst of more than ten
-    }
-    if (pf::dds::StopSignal::wait_for(due - Clock::now())) break;
+    wakes.woke(k, to_ns(schedule.due()), to_ns(now));
+    schedule.advance(now);
+    if (pf::dds::StopSignal::wait_for(schedule.due() - Clock::now())) break;
   }
   const auto s = wakes.summary();
   std::printf(
@@ -57,7 +52,7 @@ int run(double period_us, double duration_s, const std::string& json_path) {
                               {"late_p99_us", s.p99_us},
                               {"late_p999_us", s.p999_us},
                               {"late_max_us", s.max_us},
-                              {"overruns", overruns}};
+                              {"overruns", schedule.overruns()}};
     std::ofstream out(json_path);
     out << j.dump() << "\n";
     if (!out) throw std::runtime_error("cannot write " + json_path);

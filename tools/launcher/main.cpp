@@ -95,6 +95,11 @@ int main(int argc, char** argv) {
   std::string host_option;
   app.add_option("--host", host_option,
                  "start only the processes the file's network.hosts places on this host");
+  std::vector<std::string> omit;
+  app.add_option("--omit", omit,
+                 "do not start this declared process (repeatable): e.g. --omit logger to fly without the "
+                 "recorder (the square launch files say which --var goes with it)")
+      ->allow_extra_args(false);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
@@ -119,6 +124,7 @@ int main(int argc, char** argv) {
                          .string();
   options.launcher_dir = launcher_directory();
   if (!host_option.empty()) options.host = host_option;
+  options.omit = omit;
 
   LaunchSpec spec;
   std::vector<ResolvedProcess> processes;

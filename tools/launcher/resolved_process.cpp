@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -181,9 +182,23 @@ std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const Res
     return !placed || (host && host->text == *options.host);
   };
 
+  for (const std::string& name : options.omit) {
+    std::string names;
+    bool declared = false;
+    for (const ProcessSpec& process : spec.processes) {
+      declared = declared || process.name == name;
+      names += (names.empty() ? "" : ", ") + process.name;
+    }
+    if (!declared)
+      throw LaunchFileError(spec.file, 0, "", "--omit " + name + ": no process of that name (" + names + ")");
+  }
+  const auto omitted = [&](const std::string& name) {
+    return std::find(options.omit.begin(), options.omit.end(), name) != options.omit.end();
+  };
+
   std::vector<ResolvedProcess> resolved;
   for (const ProcessSpec& process : spec.processes) {
-    if (!here(process.host)) continue;
+    if (!here(process.host) || omitted(process.name)) continue;
     ResolvedProcess out;
     out.env = network_env;
     out.name = process.name;

@@ -32,12 +32,14 @@ struct ResolveOptions {
   std::string root_dir;             // absolute; second place to look for relative config/exec paths
   std::string launcher_dir;         // absolute; where sibling pf-* executables live
   std::optional<std::string> host;  // --host: start only this host's processes (network.hosts)
+  std::vector<std::string> omit;    // --omit: declared processes not to start
 };
 
 // Expands ${var}, resolves exec and config paths and appends the common arguments. With `arm:`,
 // the arm process comes last: pf-vehicle-ctl arm --wait-ready TIMEOUT --sender pf-launch, with the
 // common arguments, not required.
-// Throws LaunchFileError for unknown variables, executables or config files that cannot be found.
+// Throws LaunchFileError for unknown variables, executables or config files that cannot be found,
+// and for an --omit name that no declared process has.
 std::vector<ResolvedProcess> resolve_processes(const LaunchSpec& spec, const ResolveOptions& options);
 
 // argv rendered so it can be pasted into a POSIX shell.
