@@ -20,10 +20,27 @@ class AckLedger {
     uint64_t next_publish_ns = 0;
     std::string topic;        // a sensor's: what it publishes on
     bool volunteers = false;  // acks the steps its lookahead names unasked
+    // A volunteer's promise (the IDL's LockstepAck): exactly one sample at each of its next
+    // promised_frames frames, the first at next_publish_ns, each next one at the first step at
+    // or after the first multiple of frame_period_ns past the step before; acked again at the
+    // last. 0: none.
+    uint32_t promised_frames = 0;
+    uint64_t frame_period_ns = 0;
   };
 
   // Keeps the newest step's answer; a re-sent older one changes nothing.
   void record(const std::string& node, const Answer& answer);
+
+  // The step about to be judged: a promising volunteer's frames are counted here, so every
+  // consumer of a promise enters each step once, in order, before asking about it (again is
+  // harmless). A promise whose steps were not all entered is lost: that volunteer is awaited
+  // until it acks anew.
+  void enter_step(uint64_t step, uint64_t stamp_ns);
+  // Whether a listed volunteer's promise has a frame at the entered step: its sample is coming
+  // although no ack is awaited (a plant sends such a step's truth where a mocap reads it).
+  bool any_promised_frame(const std::vector<std::string>& sensors) const;
+  // Those volunteers, comma-separated ("" when none): for a stalled step's message.
+  std::string promised_frame_of(const std::vector<std::string>& sensors) const;
 
   // Whether step `stamp_ns` needs a sensing round: some listed sensor has never answered, or may
   // publish at or before that time.
@@ -60,14 +77,30 @@ class AckLedger {
   bool answered(const std::string& node, uint64_t step) const;
   // Samples the node had published at its last answer (0 before any).
   uint64_t published(const std::string& node) const;
-  // A sensor's last answer as a count (topic "" and 0 if it never answered), and the listed
-  // sensors' in list order.
+  // A sensor's count (topic "" and 0 if it never answered): its last answer's, plus the frames
+  // its promise has had since, through the entered step. The listed sensors' in list order.
   SensorCount count(const std::string& sensor) const;
   std::vector<SensorCount> counts(const std::vector<std::string>& sensors) const;
 
  private:
+  struct Entry {
+    Answer answer;
+    uint32_t frames = 0;   // promised frames since the answer, through step `through`
+    uint64_t through = 0;  // the last step the frames are counted for
+    uint64_t next_frame_ns = 0;
+    bool framed_at_through = false;
+    bool lost = false;  // a step between went unentered: the count is unknown
+    bool promising() const {
+      return answer.volunteers && answer.promised_frames > 0 && answer.frame_period_ns > 0;
+    }
+  };
+  static void count_step(Entry& e, uint64_t step, uint64_t stamp_ns);
+  bool promised_frame(const std::string& sensor) const;
   bool volunteer_awaited(const std::string& sensor, uint64_t step, uint64_t stamp_ns) const;
-  std::map<std::string, Answer, std::less<>> answers_;
+  std::map<std::string, Entry, std::less<>> answers_;
+  bool entered_ = false;
+  uint64_t entered_step_ = 0;
+  uint64_t entered_stamp_ = 0;
 };
 
 }  // namespace pf::lockstep

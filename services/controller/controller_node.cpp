@@ -275,6 +275,7 @@ bool ControllerNode::try_answer_control() {
     }
   }
   const uint64_t step = clock.step(), now = clock.stamp_ns();
+  sensor_acks_.enter_step(step, now);
   if (lockstep_sensors_) {
     // A volunteer is not asked: its ack of this step, where its lookahead names it, counts.
     auto volunteered = with_volunteers(std::move(counts), step, now, clock.imu_count());
@@ -298,6 +299,7 @@ bool ControllerNode::try_answer_quiet() {
   if (pending_imu_.empty()) return false;
   const pf::msg::ImuState& imu = pending_imu_.front();
   const uint64_t step = imu.seq(), stamp = imu.stamp_ns();
+  sensor_acks_.enter_step(step, stamp);
   for (const auto& sensor : *lockstep_sensors_) {
     // An ack of this very step can overtake the IMU sample: then the step is a sensing step and
     // its clock is on the way. The judgement below is about the acks of earlier steps only.
@@ -421,8 +423,7 @@ void ControllerNode::on_sample(const pf::msg::VehicleControl& c, uint64_t now_ns
 }
 
 void ControllerNode::on_sample(const pf::msg::LockstepAck& a, uint64_t) {
-  sensor_acks_.record(a.node().to_string(), {a.step(), a.published_count(), a.next_publish_ns(),
-                                             a.topic().to_string(), a.volunteers()});
+  sensor_acks_.record(a.node().to_string(), service::ledger_answer(a));
 }
 
 void ControllerNode::on_sample(const pf::msg::LockstepClock& clock, uint64_t) {

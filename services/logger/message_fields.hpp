@@ -167,6 +167,8 @@ void visit_fields(const pf::msg::LockstepAck& m, V& v) {
   v("topic", m.topic());
   v("next_publish_ns", m.next_publish_ns());
   v("volunteers", m.volunteers());
+  v("promised_frames", m.promised_frames());
+  v("frame_period_ns", m.frame_period_ns());
 }
 
 }  // namespace pf::logger

@@ -9,6 +9,7 @@ sim:
   latency_s: 0
   dropout_probability: 0
   sleep_between_frames: true   # realtime: sleep from one frame's truth to shortly before the next's
+  lockstep_promise_frames: 100 # lockstep: frames promised per ack when every frame is certain (0: ack each)
 # Real systems (realtime only): which rigid body is which vehicle, and the system's axes.
 bodies:                # empty: one body named vehicle<ID> for --vehicle
   - {name: vehicle1, vehicle: 1}

@@ -1,11 +1,14 @@
 #include "mocap/mocap_config.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "config/yaml_config.hpp"
 
 namespace pf::mocap {
 namespace {
+constexpr uint64_t kMaxPromiseFrames = 1'000'000;  // the IDL's field is 32 bits; a promise is not a run
+
 void read_port(const config::Node& n, const char* key, int& port) {
   if (!n.has(key)) return;
   double p = 0;
@@ -33,13 +36,18 @@ MocapConfig read(const config::Node& root) {
   root.read("rate_hz", c.rate_hz, {0.0, 1e5});
   if (root.has("sim")) {
     const auto s = root.child("sim");
-    s.require_keys_within({"noise", "seed", "latency_s", "dropout_probability", "sleep_between_frames"});
+    s.require_keys_within({"noise", "seed", "latency_s", "dropout_probability", "sleep_between_frames",
+                           "lockstep_promise_frames"});
     s.read_choice("noise", c.sim.noise, {"none", "ideal", "paper"});
     if (c.sim.noise == "ideal") c.sim.noise = "none";
     s.read("seed", c.sim.seed);
     s.read("latency_s", c.sim.latency_s, {0.0, 10.0});
     s.read("dropout_probability", c.sim.dropout_probability, {0.0, 1.0});
     s.read("sleep_between_frames", c.sim.sleep_between_frames);
+    s.read("lockstep_promise_frames", c.sim.lockstep_promise_frames);
+    if (c.sim.lockstep_promise_frames > kMaxPromiseFrames)
+      s.fail_key("lockstep_promise_frames", "at most " + std::to_string(kMaxPromiseFrames) + " frames, not " +
+                                                std::to_string(c.sim.lockstep_promise_frames));
   }
   if (root.has("bodies")) {
     const auto list = root.child("bodies");

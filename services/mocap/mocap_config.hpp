@@ -16,6 +16,9 @@ struct SimBackendConfig {
   // Realtime: the truth reader sleeps between frames (sim::FrameNap) instead of waking at every
   // plant step. Off: woken for every sample, as in lockstep.
   bool sleep_between_frames = true;
+  // Lockstep: without dropouts, latency or a fault each frame is certain, so the mocap promises
+  // this many frames at a time and acks only the last of them (0: it acks every frame).
+  uint64_t lockstep_promise_frames = 100;
 };
 
 struct MockConfig {

@@ -38,6 +38,10 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
   };
   const bool at_answered_steps =
       config_.clock == service::ClockMode::Lockstep && config_.sim.latency_s == 0.0 && skips_steps();
+  // Only a frame nothing can drop or delay is certain enough to promise.
+  if (config_.clock == service::ClockMode::Lockstep && config_.sim.latency_s == 0.0 &&
+      config_.sim.dropout_probability == 0.0 && fault_.kind.empty())
+    promise_frames_ = static_cast<uint32_t>(config_.sim.lockstep_promise_frames);
   // Lockstep never sleeps: the next truth sample comes once this sensor has answered.
   const bool naps = config_.clock == service::ClockMode::Realtime && config_.sim.sleep_between_frames;
   truth_reader_ = participant.make_reader<pf::msg::SimTruthPubSubType>(
@@ -68,8 +72,12 @@ void SimBackend::ack(uint64_t step, uint64_t stamp_ns, uint64_t published) {
   // one, whatever dropouts and faults make of it, no earlier than the next such arrival.
   const uint64_t latency_ns = static_cast<uint64_t>(std::llround(config_.sim.latency_s * 1e9));
   declared_next_ns_ = lockstep::next_on_grid(stamp_ns, period_ns_, latency_ns);
+  // The promise's frames follow frames_ (FrameSchedule) exactly: without latency its next frame
+  // time after a step is the grid time declared here.
+  const uint32_t promised = lookahead_ ? promise_frames_ : 0;
+  frames_since_ack_ = 0;
   service::send_ack(ack_writer_, vehicle_, config_.lockstep_node, step, published, declared_next_ns_,
-                    dds::kMocapPose, lookahead_);
+                    dds::kMocapPose, lookahead_, promised, promised > 0 ? period_ns_ : 0);
 }
 
 void SimBackend::volunteer(const pf::msg::SimTruth& truth) {
@@ -79,6 +87,11 @@ void SimBackend::volunteer(const pf::msg::SimTruth& truth) {
   if (!lookahead_ || acked_step_ == kNoStep || acked_step_ == truth.step() ||
       truth.stamp_ns() < declared_next_ns_)
     return;
+  if (promise_frames_ > 0 && ++frames_since_ack_ < promise_frames_) {
+    // A promised frame: its pose is all its consumers wait for. The last one is acked below.
+    declared_next_ns_ = lockstep::next_on_grid(truth.stamp_ns(), period_ns_, 0);
+    return;
+  }
   acked_step_ = truth.step();
   acked_stamp_ = truth.stamp_ns();
   ack(acked_step_, acked_stamp_, sink_->published());

@@ -48,6 +48,8 @@ class SimBackend final : public MocapBackend {
   uint64_t acked_step_ = kNoStep;
   uint64_t acked_stamp_ = 0;
   uint64_t declared_next_ns_ = 0;  // the lookahead of the last ack
+  uint32_t promise_frames_ = 0;    // frames each volunteered ack promises (0: each frame is acked)
+  uint32_t frames_since_ack_ = 0;  // of the promise in force
   bool lookahead_ = false;         // as the last clock said: then this sensor volunteers
   dds::Reader<pf::msg::SimTruth> truth_reader_;
   dds::Reader<pf::msg::LockstepClock> clock_reader_;

@@ -89,8 +89,7 @@ PlantNode::PlantNode(const PlantConfig& config, const dds::CommonOptions& common
         if (a.vehicle_id() != common_.vehicle) return;
         {
           std::lock_guard lock(mutex_);
-          acks_.record(a.node().to_string(), {a.step(), a.published_count(), a.next_publish_ns(),
-                                              a.topic().to_string(), a.volunteers()});
+          acks_.record(a.node().to_string(), service::ledger_answer(a));
           if (run_.active) {
             advance_lockstep();
             return;
@@ -405,8 +404,11 @@ bool PlantNode::start_step() {
   // At a sensing step the controller, which reads the sensors' acks too, answers as soon as it
   // holds what they count: sensing and control overlap. At a step no sensor can publish at, the
   // controller's own copy of the lookahead tells it the same, and it answers the IMU sample.
+  acks_.enter_step(k, stamp);
   run_.asked = sensors_to_ask(stamp);
-  run_.sensing = !run_.asked.empty() || volunteer_awaited();
+  // A promised frame needs no ack, but its truth must reach a mocap that reads only these steps.
+  run_.sensing = !run_.asked.empty() || volunteer_awaited() ||
+                 (config_.lookahead && acks_.any_promised_frame(config_.lockstep_sensors));
   const auto started = std::chrono::steady_clock::now();
   publish_state(k, run_.sensing);
   run_.clock_sent = true;
@@ -487,7 +489,12 @@ std::string PlantNode::lockstep_waits_for() const {
   std::string who = run_.asked.empty() ? std::string() : acks_.silent(run_.asked, k);
   const std::string volunteers = awaited_volunteers();
   if (!volunteers.empty()) who += (who.empty() ? "" : ", ") + volunteers;
-  if (!step_answered() && who.empty()) who = "the controller";
+  if (!step_answered() && who.empty()) {
+    who = "the controller";
+    // It answers once it holds the promised sample: the sensor that promised may be the one gone.
+    const std::string promised = config_.lookahead ? acks_.promised_frame_of(config_.lockstep_sensors) : "";
+    if (!promised.empty()) who += " (which waits for the sample " + promised + " promised for this step)";
+  }
   return who + " for step " + std::to_string(k);
 }
 

@@ -2,6 +2,9 @@
 // (up to 1e-9), and two runs with the same seed write identical command logs.
 #include <gtest/gtest.h>
 
+#include <set>
+#include <sstream>
+
 #include "stack_harness.hpp"
 
 using namespace pf::test;
@@ -72,6 +75,17 @@ TEST(StackLockstep, LabSquareEqualsInProcessSimulation) {
   // need a sensing round; the other four steps in five are IMU out, command back.
   EXPECT_EQ(steps_and_sensing_rounds(run_dir), std::make_pair(12500L, 2500L))
       << read_file(run_dir / "plant.log");
+  // The mocap promises 100 frames per ack (services/mocap/mocap.yaml): its first ack, asked, and
+  // one at every 100th frame after, instead of one per frame. The flight above is the same.
+  // Steps, not rows: a clock the plant re-sent is answered again.
+  std::istringstream acks(read_file(run_dir / "logger" / "pf_lockstep_ack.csv"));
+  std::set<std::string> mocap_ack_steps;
+  for (std::string line; std::getline(acks, line);) {
+    if (line.rfind("1,mocap,", 0) == 0) mocap_ack_steps.insert(line.substr(8, line.find(',', 8) - 8));
+  }
+  EXPECT_EQ(mocap_ack_steps.size(), 1u + 2499 / 100);
+  EXPECT_EQ(mocap_ack_steps.count("0"), 1u);
+  EXPECT_EQ(mocap_ack_steps.count("500"), 1u) << "the 100th frame after step 0's";
 }
 
 TEST(StackLockstep, LabSquareWithoutLookaheadIsTheSameFlight) {

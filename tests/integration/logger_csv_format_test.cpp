@@ -59,7 +59,8 @@ TEST(CsvFormat, HeadersFollowIdlOrderAndAxisNaming) {
             "vehicle_id,step,stamp_ns,phase,imu_count,command_count,status_count,sensors,sensor_topics,"
             "published,asked,lookahead");
   EXPECT_EQ(join(csv_columns<pf::msg::LockstepAck>()),
-            "vehicle_id,node,step,published_count,topic,next_publish_ns,volunteers");
+            "vehicle_id,node,step,published_count,topic,next_publish_ns,volunteers,promised_frames,"
+            "frame_period_ns");
 }
 
 TEST(CsvFormat, RowHasOneValuePerHeaderColumn) {

@@ -38,6 +38,19 @@ TEST(MocapConfig, ALabsNatNetSetup) {
   EXPECT_EQ(c.bodies[1].vehicle_id, 2u);
 }
 
+TEST(MocapConfig, ALockstepPromiseIsAFrameCountWithinBounds) {
+  EXPECT_EQ(load_mocap_config(pf::test::source("services/mocap/mocap.yaml")).sim.lockstep_promise_frames,
+            100u);
+  EXPECT_EQ(
+      parse_mocap_config("sim: {lockstep_promise_frames: 0}\n", "mocap.yaml").sim.lockstep_promise_frames,
+      0u);
+  std::string m = refusal("sim: {lockstep_promise_frames: 2000000}\n");
+  EXPECT_NE(m.find("sim.lockstep_promise_frames"), std::string::npos) << m;
+  EXPECT_NE(m.find("at most 1000000"), std::string::npos) << m;
+  m = refusal("sim: {lockstep_promise_frames: -3}\n");
+  EXPECT_NE(m.find("sim.lockstep_promise_frames"), std::string::npos) << m;
+}
+
 TEST(MocapConfig, TheOldBackendKeyStillReads) {
   EXPECT_EQ(parse_mocap_config("backend: sim\n", "mocap.yaml").type, "sim");
   EXPECT_NE(refusal("backend: sim\ntype: sim\n").find("not both"), std::string::npos);

@@ -129,16 +129,18 @@ void mcap_from_logger_csv(const std::filesystem::path& dir, const std::filesyste
           m.published().push_back(std::strtoull(n.c_str(), nullptr, 10));
       });
   // A volunteer's frame steps have no clock: its acks give their counts.
-  add_topic<pf::msg::LockstepAckPubSubType>(writer, dir / "pf_lockstep_ack.csv", pf::dds::kLockstepAck,
-                                            [](const Row& r, auto& m) {
-                                              m.vehicle_id(r.whole("vehicle_id"));
-                                              m.node(r.cell("node"));
-                                              m.step(r.whole("step"));
-                                              m.published_count(r.whole("published_count"));
-                                              m.topic(r.cell("topic"));
-                                              m.next_publish_ns(r.whole("next_publish_ns"));
-                                              m.volunteers(r.whole("volunteers") != 0);
-                                            });
+  add_topic<pf::msg::LockstepAckPubSubType>(
+      writer, dir / "pf_lockstep_ack.csv", pf::dds::kLockstepAck, [](const Row& r, auto& m) {
+        m.vehicle_id(r.whole("vehicle_id"));
+        m.node(r.cell("node"));
+        m.step(r.whole("step"));
+        m.published_count(r.whole("published_count"));
+        m.topic(r.cell("topic"));
+        m.next_publish_ns(r.whole("next_publish_ns"));
+        m.volunteers(r.whole("volunteers") != 0);
+        m.promised_frames(static_cast<std::uint32_t>(r.whole("promised_frames")));
+        m.frame_period_ns(r.whole("frame_period_ns"));
+      });
   writer.close();
 }
 

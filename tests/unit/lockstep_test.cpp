@@ -4,6 +4,7 @@
 #include "lockstep/lookahead.hpp"
 #include "lockstep/recording_progress.hpp"
 #include "lockstep/sensor_counts.hpp"
+#include "sim/frame_schedule.hpp"
 
 namespace pf::lockstep {
 namespace {
@@ -131,6 +132,88 @@ TEST(AckLedger, APoseBeforeItsAckBoundsAVolunteerOnlyAtItsFirstPossibleStep) {
       ledger.with_volunteers_publishing({{"mocap", "", 0}}, two, 5, 10 * kMs, 8 * kMs, "pf/mocap/pose")
           .has_value())
       << "an awaited volunteer the counts leave out";
+}
+
+AckLedger::Answer promise(uint64_t step, uint64_t published, uint64_t next_ns, uint32_t frames,
+                          uint64_t period_ns) {
+  AckLedger::Answer a{step, published, next_ns, "pf/mocap/pose", true};
+  a.promised_frames = frames;
+  a.frame_period_ns = period_ns;
+  return a;
+}
+
+TEST(AckLedger, APromiseCountsItsFramesAndAwaitsTheAckOnlyAtItsLast) {
+  // A 100 Hz mocap on a 500 Hz plant (2 ms steps) promises 3 frames: steps 5, 10 and 15.
+  AckLedger ledger;
+  const std::vector<std::string> sensors{"mocap"};
+  ledger.record("mocap", promise(0, 1, 10 * kMs, 3, 10 * kMs));
+  for (uint64_t k = 1; k <= 15; ++k) {
+    ledger.enter_step(k, k * 2 * kMs);
+    ledger.enter_step(k, k * 2 * kMs);  // again: counted once
+    const bool frame = k % 5 == 0;
+    EXPECT_EQ(ledger.any_promised_frame(sensors), frame) << "step " << k;
+    EXPECT_EQ(ledger.promised_frame_of({"setpoint", "mocap"}), frame ? "mocap" : "") << "step " << k;
+    EXPECT_EQ(ledger.count("mocap").published, 1 + k / 5) << "step " << k;
+    EXPECT_EQ(ledger.awaited_volunteers(sensors, k, k * 2 * kMs), k == 15 ? "mocap" : "") << "step " << k;
+    EXPECT_EQ(ledger.with_volunteers(ledger.counts(sensors), sensors, k, k * 2 * kMs).has_value(), k != 15);
+  }
+  // At the last frame the sample bounds the count, which holds it already.
+  const auto bound = ledger.with_volunteers_publishing(ledger.counts(sensors), sensors, 15, 30 * kMs,
+                                                       28 * kMs, "pf/mocap/pose");
+  ASSERT_TRUE(bound.has_value());
+  EXPECT_EQ(due_on(*bound, "pf/mocap/pose"), 4u);
+  ledger.record("mocap", promise(15, 4, 40 * kMs, 3, 10 * kMs));
+  EXPECT_EQ(ledger.awaited_volunteers(sensors, 15, 30 * kMs), "");
+  EXPECT_EQ(ledger.count("mocap").published, 4u);
+  ledger.enter_step(16, 32 * kMs);
+  EXPECT_EQ(ledger.count("mocap").published, 4u);
+  EXPECT_FALSE(ledger.any_promised_frame(sensors));
+}
+
+TEST(AckLedger, APromiseFramesWhereTheMocapsFrameScheduleDoesOffTheStepGrid) {
+  // 120 Hz (OptiTrack's usual rate) on a 500 Hz plant: a frame at the first step at or after each
+  // multiple of the period past the step before, as sim::FrameSchedule takes them.
+  const uint64_t period = 8'333'333;
+  AckLedger ledger;
+  ledger.record("mocap", promise(0, 1, next_on_grid(0, period, 0), 1000, period));
+  sim::FrameSchedule mocap(period);
+  mocap.take(0);
+  uint64_t frames = 1;
+  for (uint64_t k = 1; k < 2000; ++k) {
+    const uint64_t stamp = k * 2 * kMs;
+    ledger.enter_step(k, stamp);
+    const bool frame = mocap.due(stamp);
+    if (frame) {
+      ++frames;
+      mocap.take(stamp);
+    }
+    ASSERT_EQ(ledger.any_promised_frame({"mocap"}), frame) << "step " << k;
+    ASSERT_EQ(ledger.count("mocap").published, frames) << "step " << k;
+  }
+}
+
+TEST(AckLedger, ATrailingAckCountsTheOneStepEnteredSinceAndAGapLosesThePromise) {
+  const std::vector<std::string> sensors{"mocap"};
+  AckLedger trailing;
+  trailing.record("mocap", promise(0, 1, 2 * kMs, 1, 2 * kMs));  // a frame every step, one promised
+  trailing.enter_step(1, 2 * kMs);
+  EXPECT_EQ(trailing.awaited_volunteers(sensors, 1, 2 * kMs), "mocap");
+  trailing.enter_step(2, 4 * kMs);  // answered step 1 on its pose; step 2's IMU came before the ack
+  EXPECT_EQ(trailing.awaited_volunteers(sensors, 2, 4 * kMs), "mocap") << "past the promise";
+  trailing.record("mocap", promise(1, 2, 4 * kMs, 1, 2 * kMs));
+  EXPECT_EQ(trailing.count("mocap").published, 3u) << "step 2's frame, the last promised";
+  EXPECT_EQ(trailing.awaited_volunteers(sensors, 2, 4 * kMs), "mocap");
+  trailing.record("mocap", promise(1, 2, 4 * kMs, 1, 2 * kMs));  // re-sent: counted once still
+  EXPECT_EQ(trailing.count("mocap").published, 3u);
+
+  AckLedger gap;
+  gap.record("mocap", promise(0, 1, 2 * kMs, 5, 2 * kMs));
+  gap.enter_step(1, 2 * kMs);
+  gap.enter_step(3, 6 * kMs);
+  EXPECT_EQ(gap.awaited_volunteers(sensors, 3, 6 * kMs), "mocap") << "step 2 was never counted";
+  EXPECT_FALSE(gap.any_promised_frame(sensors));
+  gap.record("mocap", promise(3, 4, 8 * kMs, 5, 2 * kMs));
+  EXPECT_EQ(gap.awaited_volunteers(sensors, 3, 6 * kMs), "") << "a fresh ack starts a fresh count";
 }
 
 TEST(SensorCounts, InputsDueOnATopicAreTheSumOverItsSensors) {

@@ -64,39 +64,45 @@ typename PubSubType::type decode(const std::vector<std::uint8_t>& bytes, const s
   return sample;
 }
 
-// The lockstep sensors' recorded acks: a sensor's count at step k is the one its last ack of a
-// step <= k gave (it publishes nothing between the steps it acks).
+// The lockstep sensors' recorded acks, read back through the lockstep library as the plant read
+// them: a sensor's count at step k is its last ack of a step <= k, plus the frames a promise of
+// that ack has had since. Steps are counted in order, once each.
 class SensorAnswers {
  public:
   SensorAnswers(const std::vector<pf::msg::LockstepClock>& clocks,
                 const std::vector<pf::msg::LockstepAck>& acks) {
     for (const auto& c : clocks) {
-      for (const auto& name : c.sensors()) by_sensor_.try_emplace(name.to_string());
+      for (const auto& name : c.sensors()) {
+        if (std::find(names_.begin(), names_.end(), name.to_string()) == names_.end())
+          names_.push_back(name.to_string());
+      }
     }
     for (const auto& a : acks) {
-      auto it = by_sensor_.find(a.node().to_string());
-      if (it == by_sensor_.end()) continue;
-      auto& answer = it->second[a.step()];  // a re-sent ack says the same
-      answer = {a.node().to_string(), a.topic().to_string(), a.published_count()};
+      if (std::find(names_.begin(), names_.end(), a.node().to_string()) != names_.end()) acks_.push_back(a);
     }
+    std::stable_sort(acks_.begin(), acks_.end(),
+                     [](const auto& a, const auto& b) { return a.step() < b.step(); });
   }
   bool complete() const {
-    return !by_sensor_.empty() &&
-           std::all_of(by_sensor_.begin(), by_sensor_.end(), [](const auto& s) { return !s.second.empty(); });
+    return !names_.empty() && std::all_of(names_.begin(), names_.end(), [&](const std::string& n) {
+      return std::any_of(acks_.begin(), acks_.end(),
+                         [&](const auto& a) { return a.node().to_string() == n; });
+    });
   }
-  void count(std::uint64_t plant_step, Step& step) const {
-    std::vector<pf::lockstep::SensorCount> counts;
-    for (const auto& [name, by_step] : by_sensor_) {
-      auto it = by_step.upper_bound(plant_step);
-      counts.push_back(it == by_step.begin() ? pf::lockstep::SensorCount{name, "", 0}
-                                             : std::prev(it)->second);
-    }
+  void count(std::uint64_t plant_step, std::uint64_t stamp_ns, Step& step) {
+    for (; next_ < acks_.size() && acks_[next_].step() <= plant_step; ++next_)
+      ledger_.record(acks_[next_].node().to_string(), pf::service::ledger_answer(acks_[next_]));
+    ledger_.enter_step(plant_step, stamp_ns);
+    const auto counts = ledger_.counts(names_);
     step.pose_count = pf::lockstep::due_on(counts, pf::dds::kMocapPose);
     step.setpoint_count = pf::lockstep::due_on(counts, pf::dds::kSetpoint);
   }
 
  private:
-  std::map<std::string, std::map<std::uint64_t, pf::lockstep::SensorCount>> by_sensor_;
+  std::vector<std::string> names_;
+  std::vector<pf::msg::LockstepAck> acks_;  // the sensors', by step
+  std::size_t next_ = 0;
+  pf::lockstep::AckLedger ledger_;
 };
 
 struct Recording {
@@ -156,8 +162,9 @@ Recording load(const std::filesystem::path& file) {
     if (c.phase() != pf::msg::PHASE_END)
       last_control_stamp = std::max(last_control_stamp.value_or(0), c.stamp_ns());
   }
-  const SensorAnswers answers(clocks, acks);
-  if (!answers.complete() && !clocks.empty())
+  SensorAnswers answers(clocks, acks);
+  const bool answered = answers.complete();
+  if (!answered && !clocks.empty())
     spdlog::warn(
         "{}: not every lockstep sensor's {} samples are recorded: each step's inputs are taken from the "
         "clocks, which miss the frame steps a volunteer (a simulated mocap) acked unasked",
@@ -177,7 +184,7 @@ Recording load(const std::filesystem::path& file) {
     }
     // A volunteer's frame step has no clock: the recorded acks, where the recording has every
     // sensor's, give each step's counts exactly.
-    if (answers.complete()) answers.count(imu.seq, step);
+    if (answered) answers.count(imu.seq, imu.stamp_ns, step);
     rec.steps.push_back(step);
   }
   return rec;
