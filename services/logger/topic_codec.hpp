@@ -77,7 +77,9 @@ class TypedCodec final : public TopicCodec {
 
   std::string topic_;
   std::vector<std::string> columns_;
-  // Kept: a generated PubSubType allocates a key buffer in its constructor.
+  // Kept: a generated PubSubType allocates a key buffer in its constructor. Its serialize is
+  // not reentrant, so one codec serves one caller at a time: the recorder calls its channel's
+  // codec under that channel's mutex (Recorder::on_sample).
   mutable PubSubType type_;
 };
 

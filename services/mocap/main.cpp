@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
   app.add_option(
       "--fault", fault,
       "Lockstep fault injection (sim backend) from simulated time SECONDS: stop@S (no more poses), "
-      "freeze@S (the same pose with new stamps), untracked@S (tracking_valid false)");
+      "freeze@S (the same pose with new stamps), untracked@S (tracking_valid false), exit@S (the\n"
+      "process dies at once, as in a crash: its lockstep promise, if any, stays unkept)");
   CLI11_PARSE(app, argc, argv);
 
   return pf::dds::guarded_main("pf-mocap", [&] {

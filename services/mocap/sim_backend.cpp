@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <thread>
 
 #include "control/pbc_config.hpp"
@@ -25,7 +26,7 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
       dropout_rng_(sim::stream_seed(config.sim.seed, kDropoutStream)),
       frames_(period_ns),
       fault_(service::parse_lockstep_fault(config.fault, config.clock == service::ClockMode::Lockstep,
-                                           {"stop", "freeze", "untracked"})) {
+                                           {"stop", "freeze", "untracked", "exit"})) {
   const auto qos = service::qos_set(config_.clock);
   // In lockstep a pose without latency is measured at the very step it goes out, which is a step
   // this sensor answers, asked or volunteering: the plant's copy of those steps' truth is all it
@@ -38,9 +39,10 @@ SimBackend::SimBackend(dds::Participant& participant, const MocapConfig& config,
   };
   const bool at_answered_steps =
       config_.clock == service::ClockMode::Lockstep && config_.sim.latency_s == 0.0 && skips_steps();
-  // Only a frame nothing can drop or delay is certain enough to promise.
+  // Only a frame nothing can drop or delay is certain enough to promise; a crash (exit) is what
+  // nobody foresees.
   if (config_.clock == service::ClockMode::Lockstep && config_.sim.latency_s == 0.0 &&
-      config_.sim.dropout_probability == 0.0 && fault_.kind.empty())
+      config_.sim.dropout_probability == 0.0 && (fault_.kind.empty() || fault_.is("exit")))
     promise_frames_ = static_cast<uint32_t>(config_.sim.lockstep_promise_frames);
   // Lockstep never sleeps: the next truth sample comes once this sensor has answered.
   const bool naps = config_.clock == service::ClockMode::Realtime && config_.sim.sleep_between_frames;
@@ -150,6 +152,12 @@ void SimBackend::on_truth(const pf::msg::SimTruth& truth, PoseSink& sink) {
 }
 
 void SimBackend::on_truth_sample(const pf::msg::SimTruth& truth) {
+  if (fault_.is("exit") && fault_.active(truth.stamp_ns())) {
+    spdlog::warn("fault injected: exiting at the truth of t = {:.3f} s, as in a crash",
+                 truth.stamp_ns() * 1e-9);
+    spdlog::default_logger()->flush();
+    std::_Exit(3);
+  }
   if (sink_ == nullptr) {
     early_.emplace_back(truth);  // before run(): kept for it, a lockstep step waits on each
     return;

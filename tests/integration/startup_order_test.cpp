@@ -81,3 +81,39 @@ TEST(StackRecorderWindow, PlantWaitsForTheRecorderAndNamesItWhenItFallsSilent) {
   const auto published = nlohmann::json::parse(read_file(dir / "run" / "published-pf-plant.json"));
   EXPECT_EQ(published["topics"]["pf/sim/truth"], 48) << "steps 0..47, then the wait at step 48";
 }
+
+// A mocap that dies inside its promise of frames leaves no ack for the plant to miss: the
+// controller waits for the promised pose, and the plant's timeout says so, naming the mocap.
+// At 500 Hz with a 100 Hz mocap, t = 5.01 s is step 2505, a frame between two renewals (every
+// 100th frame: steps 500, 1000, ..., 2500, 3000).
+TEST(StackLockstep, AMocapGoneInsideItsPromiseIsNamedByThePlantsTimeout) {
+  const auto dir = fresh_dir("promise-broken");
+  write_file(dir / "plant.yaml", "lockstep:\n  step_timeout_s: 2\n");
+  std::string yaml = "name: promise-broken\nprocesses:\n";
+  for (const auto& p : processes()) {
+    const std::string name = p.name;
+    if (name == "logger" || name == "plant") continue;
+    if (name == "mocap") {
+      yaml +=
+          "  - name: mocap\n    exec: pf-mocap\n    args: [\"--clock\", \"lockstep\", \"--profile\", "
+          "\"lab\", "
+          "\"--fault\", \"exit@5.01\"]\n";
+      continue;
+    }
+    yaml += "  - name: " + name + "\n" + p.yaml;
+  }
+  yaml += "  - name: plant\n    exec: pf-plant\n    required: true\n    config: " +
+          (dir / "plant.yaml").string() +
+          "\n    args: [\"--clock\", \"lockstep\", \"--profile\", \"lab\", \"--duration\", \"8\"]\n";
+  write_file(dir / "launch.yaml", yaml);
+  const auto r = launch((dir / "launch.yaml").string(), dir / "run", 146);
+  EXPECT_NE(r.exit_code, 0);
+  const std::string log = read_file(dir / "run" / "plant.log");
+  EXPECT_NE(
+      log.find("no answer from the controller (which waits for the sample mocap promised for this step) "
+               "for step 2505"),
+      std::string::npos)
+      << log;
+  EXPECT_NE(read_file(dir / "run" / "mocap.log").find("fault injected: exiting at the truth of t = 5.010 s"),
+            std::string::npos);
+}
