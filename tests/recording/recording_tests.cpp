@@ -23,6 +23,7 @@
 
 #include "csv_table.hpp"
 #include "dds/topics.hpp"
+#include "mcap/writer.hpp"
 #include "stack_harness.hpp"
 
 extern char** environ;
@@ -259,6 +260,40 @@ TEST(Recording, DamagedFilesNeverCrashPfBag) {
   }
   // Flips inside CRC-covered chunks must be caught, so some cases are errors.
   EXPECT_GT(corrupted_errors, 0);
+}
+
+// A lockstep recording made before LockstepAck gained its promise fields does not decode as
+// today's type; pf-bag says that the recording's IDL is another version's, which it can tell
+// from the schema the recording carries, and says nothing of the kind where the IDL is this one.
+TEST(Recording, ExportOfAnOlderTypeSaysTheRecordingsIdlDiffers) {
+  const fs::path dir = fresh_dir("older-idl");
+  auto export_with_idl = [&](const std::string& idl, const std::string& name) {
+    const fs::path file = dir / (name + ".mcap");
+    {
+      pf::mcap::Writer writer;
+      writer.open(file);
+      const auto schema = writer.add_schema("pf::msg::LockstepAck", "omgidl", idl);
+      const auto channel = writer.add_channel(schema, "pf/lockstep/ack", "cdr");
+      // CDR header and a vehicle_id, then nothing: the fields every version has are not there.
+      const std::byte bytes[] = {std::byte{0}, std::byte{1}, std::byte{0}, std::byte{0},
+                                 std::byte{1}, std::byte{0}, std::byte{0}, std::byte{0}};
+      writer.write(channel, 0, 1, 1, bytes, sizeof bytes);
+      writer.close();
+    }
+    const fs::path err = dir / (name + ".err");
+    const auto r = run(
+        quote(bin("pf-bag")) + " export " + quote(file.string()) + " --csv " + quote((dir / name).string()),
+        err.string());
+    EXPECT_EQ(r.exit_code, 1) << name;
+    return read_file(err);
+  };
+  const std::string older =
+      export_with_idl("module pf { module msg { struct LockstepAck { long x; }; }; };", "older");
+  EXPECT_NE(older.find("cannot decode message 0 of pf/lockstep/ack"), std::string::npos) << older;
+  EXPECT_NE(older.find("an IDL other than this build's"), std::string::npos) << older;
+  const std::string same = export_with_idl(read_file(source("idl/passiflight.idl")), "same");
+  EXPECT_NE(same.find("cannot decode message 0 of pf/lockstep/ack"), std::string::npos) << same;
+  EXPECT_EQ(same.find("an IDL other than this build's"), std::string::npos) << same;
 }
 
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {

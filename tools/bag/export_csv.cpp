@@ -9,6 +9,7 @@
 
 #include "bag_commands.hpp"
 #include "logger/csv_sink.hpp"
+#include "logger/mcap_sink.hpp"
 #include "logger/topic_codec.hpp"
 #include "mcap/reader.hpp"
 #include "passiflightPubSubTypes.h"
@@ -90,6 +91,14 @@ int run_export(const std::filesystem::path& file, const std::filesystem::path& c
         const auto& summary = reader.summary();
         std::map<std::uint16_t, std::unique_ptr<ChannelExporter>> exporters;
         std::map<std::uint16_t, std::uint64_t> counts;
+        // A message this build cannot decode is most often one of a type that has changed since
+        // it was recorded (LockstepAck gained fields): the recording carries the IDL it was made with.
+        std::string this_idl;
+        try {
+            this_idl = logger::passiflight_idl_text();
+        } catch (const std::exception&) {
+        }
+        std::map<std::uint16_t, bool> other_idl;
         for (const auto& [id, channel] : summary.channels) {
             const auto schema = summary.schemas.find(channel.schema_id);
             const std::string type = schema == summary.schemas.end() ? "" : schema->second.name;
@@ -105,11 +114,19 @@ int run_export(const std::filesystem::path& file, const std::filesystem::path& c
                 continue;
             }
             exporters.emplace(id, std::move(exporter));
+            other_idl[id] = !this_idl.empty() && schema != summary.schemas.end() && schema->second.data != this_idl;
         }
         reader.for_each_message([&](const mcap::MessageView& m) {
             auto it = exporters.find(m.channel_id);
             if (it == exporters.end()) return;
-            it->second->write(m, counts[m.channel_id]++);
+            try {
+                it->second->write(m, counts[m.channel_id]++);
+            } catch (const std::runtime_error& e) {
+                if (!other_idl[m.channel_id]) throw;
+                throw std::runtime_error(std::string(e.what()) +
+                                         ": the recording was made with an IDL other than this build's "
+                                         "(another version of passiflight); export it with that version");
+            }
         });
         for (auto& [id, exporter] : exporters) exporter->flush();
         std::uint64_t total = 0;
