@@ -53,6 +53,12 @@ void setup_logging(const std::string& process_name, const std::string& level);
 // logged as ONE line "<process_name>: error: <what>" and turns into exit code 1.
 int guarded_main(const std::string& process_name, const std::function<int()>& body);
 
+// Runs a service's loop inside guarded_main's body. Its exception is logged at once, in guarded_main's
+// one-line form, and reaches guarded_main as already said: the body's DDS entities are deleted only
+// after, and deleting a writer matched to a crashed peer's shared-memory reader can take until that
+// peer's lease runs out (5 s), which would hold back the reason a user is waiting for.
+int run_loop(const std::string& process_name, const std::function<int()>& loop);
+
 // Publishes pf::msg::NodeHealth for (vehicle, node) on pf/health (transient_local, so late
 // subscribers see the current state).
 class HealthPublisher {

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     spdlog::info("profile {} (K_pr {}, K_vr {}), clock {}", loaded.name, loaded.pbc.gains.k_pr.x(),
                  loaded.pbc.gains.k_vr.x(), clock);
     health.set(pf::msg::HEALTH_READY, "profile " + loaded.name + "; mode IDLE: not armed");
-    const int rc = node.run();
+    const int rc = pf::dds::run_loop("pf-controller", [&] { return node.run(); });
     health.set(pf::msg::HEALTH_STOPPING, "stopped");
     return rc;
   });

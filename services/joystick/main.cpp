@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     spdlog::info("device {}, mapping {}, {} Hz, command at start: {}", config.device, pilot.mapping().name,
                  config.rate_hz, to_string(config.pilot.start_with));
     health.set(pf::msg::HEALTH_STARTING, "waiting for the gamepad " + config.device);
-    const int rc = node.run();
+    const int rc = pf::dds::run_loop("pf-joystick", [&] { return node.run(); });
     health.set(pf::msg::HEALTH_STOPPING, "stopped");
     return rc;
   });

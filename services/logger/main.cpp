@@ -141,28 +141,30 @@ int main(int argc, char** argv) {
     health.set(pf::msg::HEALTH_STARTING, "waiting for writers on: " + ready_topics);
     spdlog::info("recording {} topic(s) to {}", recorder.recorded_topics().size(), out_dir);
 
-    bool ready = false;
-    do {
-      if (!ready && recorder.ready()) {
-        ready = true;
-        health.set(pf::msg::HEALTH_READY, "recording to " + out_dir);
-      }
-      if (exit_on_end && recorder.end_acked_step()) {
-        // Gives reliable DDS a moment to repair a lost ack before the writer disappears.
-        pf::dds::StopSignal::wait_for(std::chrono::milliseconds(500));
-        break;
-      }
-    } while (!pf::dds::StopSignal::wait_for(std::chrono::milliseconds(100)));
+    return pf::dds::run_loop(pf::logger::kLoggerNodeName, [&] {
+      bool ready = false;
+      do {
+        if (!ready && recorder.ready()) {
+          ready = true;
+          health.set(pf::msg::HEALTH_READY, "recording to " + out_dir);
+        }
+        if (exit_on_end && recorder.end_acked_step()) {
+          // Gives reliable DDS a moment to repair a lost ack before the writer disappears.
+          pf::dds::StopSignal::wait_for(std::chrono::milliseconds(500));
+          break;
+        }
+      } while (!pf::dds::StopSignal::wait_for(std::chrono::milliseconds(100)));
 
-    health.set(pf::msg::HEALTH_STOPPING, "shutting down");
-    recorder.finish();
-    if (mcap) {
-      // Only a clean stop gets here, so a file without these records was not closed by us.
-      mcap->write_recorder_metadata(recorder.gaps(), options.qos);
-      mcap->close();
-      spdlog::info("closed {}", mcap->path().string());
-    }
-    spdlog::info("stopped: {} samples recorded in {}", recorder.total_count(), out_dir);
-    return 0;
+      health.set(pf::msg::HEALTH_STOPPING, "shutting down");
+      recorder.finish();
+      if (mcap) {
+        // Only a clean stop gets here, so a file without these records was not closed by us.
+        mcap->write_recorder_metadata(recorder.gaps(), options.qos);
+        mcap->close();
+        spdlog::info("closed {}", mcap->path().string());
+      }
+      spdlog::info("stopped: {} samples recorded in {}", recorder.total_count(), out_dir);
+      return 0;
+    });
   });
 }

@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
                    config.bodies.empty() ? 1 : config.bodies.size());
     }
     health.set(pf::msg::HEALTH_READY, std::string("backend ") + backend->name());
-    const int rc = backend->run(sink);
+    const int rc = pf::dds::run_loop("pf-mocap", [&] { return backend->run(sink); });
     health.set(pf::msg::HEALTH_STOPPING, "stopped");
     return rc;
   });

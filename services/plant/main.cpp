@@ -1,6 +1,5 @@
 // pf-plant: the simulated vehicle. Integrates the rigid-body dynamics (RK4), publishes what a
 // drone bridge publishes (IMU) plus the truth, applies the latest actuator command.
-#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <optional>
@@ -89,14 +88,6 @@ int main(int argc, char** argv) {
     const double pos = config.position_rate_hz > 0 ? config.position_rate_hz : rates.position_rate_hz;
     const auto timing = pf::sim::LoopTiming::from_rates(att, std::min(pos, att), config.plant_substeps);
     pf::plant::PlantNode node(config, common, timing);
-    try {
-      return node.run();
-    } catch (const std::exception& e) {
-      // Said before the node's DDS entities go: deleting a writer matched to a crashed peer's
-      // shared-memory reader can take until that peer's lease runs out (5 s).
-      spdlog::error("pf-plant: error: {}", e.what());
-      spdlog::default_logger()->flush();
-      return 1;
-    }
+    return pf::dds::run_loop("pf-plant", [&] { return node.run(); });
   });
 }

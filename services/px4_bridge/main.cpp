@@ -31,6 +31,6 @@ int main(int argc, char** argv) {
     if (!release.empty()) config.release = release;
     if (!ns.empty()) config.ns = ns;
     pf::px4_bridge::Px4BridgeNode node(config, common);
-    return node.run();
+    return pf::dds::run_loop("pf-px4-bridge", [&] { return node.run(); });
   });
 }

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     pf::service::CloseParticipantFirst close_first(participant);
     spdlog::info("mission {}, clock {}", config.mission, pf::service::to_string(config.node.clock));
     health.set(pf::msg::HEALTH_READY, "mission " + config.mission);
-    const int rc = node.run();
+    const int rc = pf::dds::run_loop("pf-setpoint", [&] { return node.run(); });
     health.set(pf::msg::HEALTH_STOPPING, "stopped");
     return rc;
   });
