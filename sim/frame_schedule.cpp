@@ -4,11 +4,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "lockstep/lookahead.hpp"
+
 namespace pf::sim {
 
 FrameSchedule::FrameSchedule(uint64_t period_ns) : period_ns_(period_ns) {
   if (period_ns == 0) throw std::invalid_argument("a frame period is longer than 0 ns");
 }
+
+void FrameSchedule::take(uint64_t stamp_ns) { next_ns_ = lockstep::next_on_grid(stamp_ns, period_ns_, 0); }
 
 uint64_t FrameSchedule::period_of(double rate_hz) {
   if (!(rate_hz > 0.0) || rate_hz >= 1e9)

@@ -15,8 +15,9 @@ class FrameSchedule {
   bool due(uint64_t stamp_ns) const { return stamp_ns >= next_ns_; }
   // The frame time the next frame is taken at (or at the first step after).
   uint64_t next_ns() const { return next_ns_; }
-  // Takes the frame at stamp_ns (where due); the next is due at the first grid time after it.
-  void take(uint64_t stamp_ns) { next_ns_ = (stamp_ns / period_ns_ + 1) * period_ns_; }
+  // Takes the frame at stamp_ns (where due); the next is due at the first grid time after it, by
+  // the lockstep lookahead's own grid rule, so a mocap's promise and its frames cannot differ.
+  void take(uint64_t stamp_ns);
 
   // The period of a rate [Hz], to the nearest nanosecond (8 333 333 ns at 120 Hz).
   static uint64_t period_of(double rate_hz);  // throws std::invalid_argument unless 0 < rate < 1 GHz

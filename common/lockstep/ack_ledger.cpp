@@ -64,10 +64,6 @@ std::string AckLedger::promised_frame_of(const std::vector<std::string>& sensors
   return list;
 }
 
-bool AckLedger::sense_due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const {
-  return !due(sensors, stamp_ns).empty();
-}
-
 std::vector<std::string> AckLedger::due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const {
   std::vector<std::string> out;
   for (const auto& s : sensors) {
@@ -76,13 +72,7 @@ std::vector<std::string> AckLedger::due(const std::vector<std::string>& sensors,
       out.push_back(s);
       continue;
     }
-    const Entry& e = it->second;
-    const bool at_entered = entered_ && stamp_ns == entered_stamp_ && e.through == entered_step_;
-    const bool may_publish = !e.promising() ? e.answer.next_publish_ns <= stamp_ns
-                             : at_entered
-                                 ? e.framed_at_through || volunteer_awaited(s, entered_step_, stamp_ns)
-                                 : e.next_frame_ns <= stamp_ns;
-    if (may_publish) out.push_back(s);
+    if (it->second.answer.next_publish_ns <= stamp_ns) out.push_back(s);
   }
   return out;
 }

@@ -42,10 +42,8 @@ class AckLedger {
   // Those volunteers, comma-separated ("" when none): for a stalled step's message.
   std::string promised_frame_of(const std::vector<std::string>& sensors) const;
 
-  // Whether step `stamp_ns` needs a sensing round: some listed sensor has never answered, or may
-  // publish at or before that time.
-  bool sense_due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const;
-  // The listed sensors that may publish at stamp_ns (or never answered).
+  // The listed sensors that may publish at stamp_ns (or never answered), by their lookahead alone:
+  // a promise is not consulted, since only volunteers promise and none of them is asked.
   std::vector<std::string> due(const std::vector<std::string>& sensors, uint64_t stamp_ns) const;
   // Those of them that wait to be asked: every due one but the volunteers.
   std::vector<std::string> to_ask(const std::vector<std::string>& sensors, uint64_t stamp_ns) const;

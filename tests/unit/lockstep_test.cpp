@@ -33,18 +33,18 @@ TEST(Lookahead, DegenerateGridsStayConservative) {
 TEST(AckLedger, SensingIsDueUntilEverySensorHasAnsweredAndUntilItsLookahead) {
   AckLedger ledger;
   const std::vector<std::string> sensors{"mocap", "setpoint"};
-  EXPECT_TRUE(ledger.sense_due(sensors, 0));
+  EXPECT_FALSE(ledger.due(sensors, 0).empty());
   ledger.record("mocap", {0, 1, 10 * kMs, ""});
-  EXPECT_TRUE(ledger.sense_due(sensors, 2 * kMs)) << "the set-point source has not answered";
+  EXPECT_FALSE(ledger.due(sensors, 2 * kMs).empty()) << "the set-point source has not answered";
   ledger.record("setpoint", {0, 1, 500 * kMs, ""});
-  EXPECT_FALSE(ledger.sense_due(sensors, 2 * kMs));
-  EXPECT_FALSE(ledger.sense_due(sensors, 8 * kMs));
-  EXPECT_TRUE(ledger.sense_due(sensors, 10 * kMs)) << "a mocap frame";
+  EXPECT_TRUE(ledger.due(sensors, 2 * kMs).empty());
+  EXPECT_TRUE(ledger.due(sensors, 8 * kMs).empty());
+  EXPECT_FALSE(ledger.due(sensors, 10 * kMs).empty()) << "a mocap frame";
   EXPECT_EQ(ledger.due(sensors, 10 * kMs), std::vector<std::string>{"mocap"}) << "only the mocap is asked";
   ledger.record("mocap", {5, 2, 20 * kMs, ""});
-  EXPECT_FALSE(ledger.sense_due(sensors, 10 * kMs + 1));
+  EXPECT_TRUE(ledger.due(sensors, 10 * kMs + 1).empty());
   ledger.record("setpoint", {5, 1, kAnyStep, ""});
-  EXPECT_TRUE(ledger.sense_due(sensors, 12 * kMs)) << "a source that cannot tell is asked every step";
+  EXPECT_FALSE(ledger.due(sensors, 12 * kMs).empty()) << "a source that cannot tell is asked every step";
 }
 
 TEST(AckLedger, AReSentOlderAnswerChangesNothing) {
@@ -53,7 +53,7 @@ TEST(AckLedger, AReSentOlderAnswerChangesNothing) {
   ledger.record("mocap", {4, 1, 10 * kMs, ""});
   EXPECT_EQ(ledger.published("mocap"), 2u);
   EXPECT_TRUE(ledger.answered("mocap", 5));
-  EXPECT_FALSE(ledger.sense_due({"mocap"}, 15 * kMs));
+  EXPECT_TRUE(ledger.due({"mocap"}, 15 * kMs).empty());
   EXPECT_EQ(ledger.published("nobody"), 0u);
 }
 
