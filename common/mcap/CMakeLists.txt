@@ -15,6 +15,7 @@ add_library(pf_mcap STATIC
   writer.cpp
   reader.cpp
   salvage.cpp
+  omgidl_evolution.cpp
 )
 # common/ is the include root, so headers are used as "mcap/writer.hpp".
 target_include_directories(pf_mcap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "dds/participant.hpp"
+#include "mcap/omgidl_evolution.hpp"
 
 namespace pf::logger {
 
@@ -18,6 +19,24 @@ std::string passiflight_idl_text() {
   if (!in || text.str().empty())
     throw std::runtime_error(std::string("cannot read the IDL contract ") + PF_IDL_FILE);
   return text.str();
+}
+
+std::optional<std::vector<std::string>> members_appended_since(const std::string& recorded_idl,
+                                                               const std::string& type_name) {
+  // Read once per process: a tool asks for each of a recording's channels.
+  static const std::string ours = [] {
+    try {
+      return passiflight_idl_text();
+    } catch (const std::exception&) {
+      return std::string();
+    }
+  }();
+  if (ours.empty()) return std::vector<std::string>{};
+  // A schema without IDL text (some writers leave it empty) tells nothing; one whose text does
+  // not define the type is not vouched for.
+  if (recorded_idl == ours || recorded_idl.empty()) return std::vector<std::string>{};
+  if (!mcap::defines_struct(recorded_idl, type_name)) return std::nullopt;
+  return mcap::appended_members(recorded_idl, ours, type_name);
 }
 
 std::string recorder_qos_name(dds::QosSet qos) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -31,6 +32,14 @@ std::string recorder_qos_name(dds::QosSet qos);
 
 // The whole text of idl/passiflight.idl (path baked in at build time). Throws naming the path.
 std::string passiflight_idl_text();
+
+// The members this build's `type_name` has gained at its end since a recording made with
+// `recorded_idl` (its schema's data), by mcap::appended_members: empty for the same type, and
+// where nothing is known (an empty schema, or this build's IDL cannot be read), so the bytes are
+// decoded as they are; nullopt when the type differs otherwise (or the recorded IDL does not
+// define it): the recorded bytes cannot be trusted to mean here what they meant then.
+std::optional<std::vector<std::string>> members_appended_since(const std::string& recorded_idl,
+                                                               const std::string& type_name);
 
 // Samples are queued and written (chunks compressed) by a thread of its own, so a DDS listener
 // never waits for zstd: a stalled listener makes writers with a bounded history drop samples.

@@ -1,14 +1,12 @@
 #include "mocap/replay_source.hpp"
 
-#include <fastdds/rtps/common/SerializedPayload.h>
-
-#include <cstring>
 #include <ctime>
 #include <set>
 #include <stdexcept>
 #include <thread>
 
 #include "bag_play/recorded_channels.hpp"
+#include "bag_play/recorded_sample.hpp"
 #include "dds/topics.hpp"
 #include "passiflightPubSubTypes.h"
 
@@ -18,18 +16,13 @@ ReplaySource::ReplaySource(const std::filesystem::path& file, double rate) : rat
   pf::mcap::Reader reader;
   bag::open_recording(reader, file);
   const auto channels = bag::recorded_channels(file, reader.summary());
-  pf::msg::MocapPosePubSubType type;
   reader.for_each_message([&](const pf::mcap::MessageView& m) {
     const auto it = channels.find(m.channel_id);
     if (it == channels.end() || it->second.topic != dds::kMocapPose) return;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(m.data.size()));
-    std::memcpy(payload.data, m.data.data(), m.data.size());
-    payload.length = static_cast<uint32_t>(m.data.size());
-    pf::msg::MocapPose p;
-    if (!type.deserialize(&payload, &p)) {
-      throw std::runtime_error(file.string() + ": pf/mocap/pose message " + std::to_string(m.sequence) +
-                               " does not decode");
-    }
+    const auto* bytes = reinterpret_cast<const std::uint8_t*>(m.data.data());
+    const pf::msg::MocapPose p = bag::decode_channel_sample<pf::msg::MocapPosePubSubType>(
+        {bytes, m.data.size()}, it->second,
+        file.string() + ": pf/mocap/pose message " + std::to_string(m.sequence));
     mocap_source::RigidBody b;
     b.name = "vehicle" + std::to_string(p.vehicle_id());
     b.id = static_cast<int32_t>(p.vehicle_id());

@@ -5,8 +5,9 @@ add_executable(pf_mcap_tests
   roundtrip_test.cpp
   corruption_test.cpp
   salvage_test.cpp
+  omgidl_evolution_test.cpp
 )
-target_link_libraries(pf_mcap_tests PRIVATE pf_mcap GTest::gtest_main pf_warnings)
+target_link_libraries(pf_mcap_tests PRIVATE pf_mcap pf_idl_source GTest::gtest_main pf_warnings)
 gtest_discover_tests(pf_mcap_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mcap)
 
 # Writes the files the Node reader checks (a test helper, not a product tool).

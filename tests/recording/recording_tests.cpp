@@ -287,13 +287,96 @@ TEST(Recording, ExportOfAnOlderTypeSaysTheRecordingsIdlDiffers) {
     EXPECT_EQ(r.exit_code, 1) << name;
     return read_file(err);
   };
+  // Refused before any byte is decoded: bytes of a changed type may decode and mean something else.
   const std::string older =
       export_with_idl("module pf { module msg { struct LockstepAck { long x; }; }; };", "older");
-  EXPECT_NE(older.find("cannot decode message 0 of pf/lockstep/ack"), std::string::npos) << older;
-  EXPECT_NE(older.find("an IDL other than this build's"), std::string::npos) << older;
+  EXPECT_NE(older.find("not exporting channel 1 (pf/lockstep/ack): the recording was made with an IDL other "
+                       "than this build's, in which pf::msg::LockstepAck differs"),
+            std::string::npos)
+      << older;
+  EXPECT_NE(older.find("not exported, recorded with another IDL: pf/lockstep/ack"), std::string::npos)
+      << older;
+  EXPECT_FALSE(fs::exists(dir / "older" / "pf_lockstep_ack.csv"));
+  EXPECT_EQ(bag_info_json(dir / "older.mcap")["topics"]["pf/lockstep/ack"]["idl"], "differs");
   const std::string same = export_with_idl(read_file(source("idl/passiflight.idl")), "same");
   EXPECT_NE(same.find("cannot decode message 0 of pf/lockstep/ack"), std::string::npos) << same;
   EXPECT_EQ(same.find("an IDL other than this build's"), std::string::npos) << same;
+  EXPECT_EQ(bag_info_json(dir / "same.mcap")["topics"]["pf/lockstep/ack"]["idl"], "same");
+}
+
+// A LockstepAck recorded before it had its promise (14266f9): the bytes the IDL of then gave, in
+// little-endian CDR, and that IDL as the schema. It exports, with the promise's members 0: no promise.
+TEST(Recording, ExportOfATypeThatOnlyGainedMembersSinceReadsThemAsZero) {
+  const fs::path dir = fresh_dir("appended-idl");
+  std::vector<std::byte> cdr;
+  auto put = [&](std::uint64_t value, std::size_t size) {
+    while ((cdr.size() - 4) % size != 0) cdr.push_back(std::byte{0});  // CDR aligns to the size
+    for (std::size_t i = 0; i < size; ++i) cdr.push_back(static_cast<std::byte>((value >> (8 * i)) & 0xFF));
+  };
+  auto put_string = [&](const std::string& text) {
+    put(text.size() + 1, 4);
+    for (char c : text) cdr.push_back(static_cast<std::byte>(c));
+    cdr.push_back(std::byte{0});
+  };
+  cdr = {std::byte{0}, std::byte{1}, std::byte{0}, std::byte{0}};  // CDR_LE
+  put(3, 4);                                                       // vehicle_id
+  put_string("mocap");                                             // node
+  put(500, 8);                                                     // step
+  put(101, 8);                                                     // published_count
+  put_string("pf/mocap/pose");                                     // topic
+  put(1'010'000'000, 8);                                           // next_publish_ns
+  put(1, 1);                                                       // volunteers
+  std::string idl_then = read_file(source("idl/passiflight.idl"));
+  for (const std::string member : {"unsigned long promised_frames;", "unsigned long long frame_period_ns;"}) {
+    const auto at = idl_then.find(member);
+    ASSERT_NE(at, std::string::npos) << member;
+    idl_then.erase(at, member.size());
+  }
+  const fs::path file = dir / "then.mcap";
+  {
+    pf::mcap::Writer writer;
+    writer.open(file);
+    const auto schema = writer.add_schema("pf::msg::LockstepAck", "omgidl", idl_then);
+    const auto channel = writer.add_channel(schema, "pf/lockstep/ack", "cdr");
+    writer.write(channel, 0, 1, 1, cdr.data(), cdr.size());
+    writer.close();
+  }
+  const fs::path err = dir / "export.err";
+  const auto r = run(quote(bin("pf-bag")) + " export " + quote(file.string()) + " --csv " +
+                         quote((dir / "exported").string()),
+                     err.string());
+  const std::string said = read_file(err);
+  ASSERT_EQ(r.exit_code, 0) << said;
+  EXPECT_NE(said.find("note: pf/lockstep/ack was recorded before pf::msg::LockstepAck had promised_frames, "
+                      "frame_period_ns"),
+            std::string::npos)
+      << said;
+  const CsvTable acks = read_csv(dir / "exported" / csv_name("pf/lockstep/ack"));
+  ASSERT_EQ(acks.rows.size(), 1u);
+  const auto value = [&](const std::string& name) {
+    const auto at = std::find(acks.header.begin(), acks.header.end(), name);
+    EXPECT_NE(at, acks.header.end()) << name;
+    return at == acks.header.end() ? "" : acks.rows[0][static_cast<std::size_t>(at - acks.header.begin())];
+  };
+  EXPECT_EQ(value("vehicle_id"), "3");
+  EXPECT_EQ(value("node"), "mocap");
+  EXPECT_EQ(value("step"), "500");
+  EXPECT_EQ(value("published_count"), "101");
+  EXPECT_EQ(value("topic"), "pf/mocap/pose");
+  EXPECT_EQ(value("next_publish_ns"), "1010000000");
+  EXPECT_EQ(value("volunteers"), "1");
+  EXPECT_EQ(value("promised_frames"), "0");
+  EXPECT_EQ(value("frame_period_ns"), "0");
+  // pf-bag info says what this build reads differently.
+  const json info = bag_info_json(file);
+  EXPECT_EQ(info["topics"]["pf/lockstep/ack"]["idl"], "appended: promised_frames, frame_period_ns")
+      << info.dump();
+  const auto text = run(quote(bin("pf-bag")) + " info " + quote(file.string()));
+  EXPECT_NE(
+      text.out.find("idl:         recorded with an IDL other than this build's\n  pf/lockstep/ack: "
+                    "pf::msg::LockstepAck has gained promised_frames, frame_period_ns since; read as 0\n"),
+      std::string::npos)
+      << text.out;
 }
 
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {

@@ -1,5 +1,5 @@
 # Replay and inspection tools against real processes (fork/exec, stopped by PID). DDS domains
-# 147..149, 155 and 156 belong to these tests.
+# 147..149, 155, 156, 164 and 165 belong to these tests.
 # Paths are spelled from PROJECT_SOURCE_DIR so this file also works when include()d.
 set(PF_REPLAY_TEST_DIR ${PROJECT_SOURCE_DIR}/tests/replay)
 add_executable(pf_replay_tests

@@ -19,6 +19,7 @@
 
 #include "bag_play/play_options.hpp"
 #include "bag_play/recorded_channels.hpp"
+#include "bag_play/recorded_sample.hpp"
 #include "dds/participant.hpp"
 #include "dds/raw_publisher.hpp"
 #include "dds/stop_signal.hpp"
@@ -53,15 +54,19 @@ struct Step {
 };
 
 template <class PubSubType>
-typename PubSubType::type decode(const std::vector<std::uint8_t>& bytes, const std::string& where) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<std::uint32_t>(bytes.size());
-  typename PubSubType::type sample;
-  if (!type.deserialize(&payload, &sample))
-    throw std::runtime_error(where + ": CDR bytes do not decode as " + type.getName());
-  return sample;
+typename PubSubType::type decode(const std::vector<std::uint8_t>& bytes, const RecordedChannel& channel,
+                                 const std::string& where) {
+  return decode_channel_sample<PubSubType>(bytes, channel, where);
+}
+
+// The IMU samples, poses and set-points go to the controller as recorded: they must be of this
+// build's types, which its readers decode.
+void require_this_builds_type(const std::filesystem::path& file, const RecordedChannel& channel) {
+  if (channel.same_type_as_this_build()) return;
+  throw std::runtime_error(file.string() + ": " + channel.topic +
+                           " was recorded with an IDL other than this build's (" + channel.type_change() +
+                           "), so a controller of this build cannot read it as recorded; replay it with the "
+                           "version of passiflight that made it");
 }
 
 // The lockstep sensors' recorded acks, read back through the lockstep library as the plant read
@@ -125,21 +130,24 @@ Recording load(const std::filesystem::path& file) {
     std::vector<std::uint8_t> bytes(data, data + m.data.size());
     const std::string where = file.string() + ": " + channel.topic + " message " + std::to_string(m.sequence);
     if (channel.topic == pf::dds::kSetpoint) {
+      require_this_builds_type(file, channel);
       rec.setpoint_type = channel.type_name;
-      auto s = decode<pf::msg::SetpointPubSubType>(bytes, where);
+      auto s = decode<pf::msg::SetpointPubSubType>(bytes, channel, where);
       rec.setpoints.push_back({std::move(bytes), s.stamp_ns()});
     } else if (channel.topic == pf::dds::kMocapPose) {
+      require_this_builds_type(file, channel);
       rec.pose_type = channel.type_name;
-      auto p = decode<pf::msg::MocapPosePubSubType>(bytes, where);
+      auto p = decode<pf::msg::MocapPosePubSubType>(bytes, channel, where);
       rec.poses.push_back({std::move(bytes), p.stamp_ns()});
     } else if (channel.topic == pf::dds::kImu) {
+      require_this_builds_type(file, channel);
       rec.imu_type = channel.type_name;
-      auto i = decode<pf::msg::ImuStatePubSubType>(bytes, where);
+      auto i = decode<pf::msg::ImuStatePubSubType>(bytes, channel, where);
       rec.imus.push_back({std::move(bytes), i.stamp_ns(), i.seq()});
     } else if (channel.topic == pf::dds::kLockstepAck) {
-      acks.push_back(decode<pf::msg::LockstepAckPubSubType>(bytes, where));
+      acks.push_back(decode<pf::msg::LockstepAckPubSubType>(bytes, channel, where));
     } else if (channel.topic == pf::dds::kLockstepClock) {
-      clocks.push_back(decode<pf::msg::LockstepClockPubSubType>(bytes, where));
+      clocks.push_back(decode<pf::msg::LockstepClockPubSubType>(bytes, channel, where));
     }
   });
   if (rec.imus.empty())

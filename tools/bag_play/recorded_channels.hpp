@@ -5,17 +5,28 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "mcap/reader.hpp"
 
 namespace pf::bag {
 
 struct RecordedChannel {
-    std::uint16_t id = 0;
-    std::string topic;
-    std::string type_name;
+  std::uint16_t id = 0;
+  std::string topic;
+  std::string type_name;
+  // This build's type against the recorded one (logger::members_appended_since): the members
+  // it has gained at its end since (empty: the same type), or nullopt where it differs otherwise.
+  std::optional<std::vector<std::string>> appended_since = std::vector<std::string>{};
+
+  bool same_type_as_this_build() const { return appended_since && appended_since->empty(); }
+  bool decodes_with_appended_members() const { return appended_since && !appended_since->empty(); }
+  // For a message that names what differs: "pf::msg::LockstepAck differs from this build's" or
+  // "... has gained promised_frames, frame_period_ns since".
+  std::string type_change() const;
 };
 
 // Opens `file`; any failure is rethrown as std::runtime_error starting with the file name.
