@@ -7,8 +7,13 @@
 #include "csv_table.hpp"
 #include "passiflightPubSubTypes.h"
 
-inline void expect_only_the_launchers_arm(const pf::report::CsvTable& control) {
-  ASSERT_GE(control.rows(), 1u) << "the launcher's ARM was not recorded";
+// `required`: the ARM itself must be among them. A recorder whose handshake with the arm tool
+// outlasts the tool (DDS-Security across hosts, on a loaded machine) cannot have it: the topic is
+// volatile, so no late reader is handed an old ARM.
+inline void expect_only_the_launchers_arm(const pf::report::CsvTable& control, bool required = true) {
+  if (required) {
+    ASSERT_GE(control.rows(), 1u) << "the launcher's ARM was not recorded";
+  }
   const auto action = control.column("action"), seq = control.column("seq"),
              sender = control.column("sender");
   for (std::size_t i = 0; i < control.rows(); ++i) {

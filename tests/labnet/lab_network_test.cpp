@@ -476,10 +476,18 @@ TEST(LabNetwork, SecureAcrossHostsARogueHostHearsNothingAndKillsNothing) {
   const auto status_csv = pf::report::CsvTable::load((log / "pf_vehicle_status.csv").string());
   const auto arming = status_csv.column("arming");
   ASSERT_GT(status_csv.rows(), 50u);
+  const auto sender = status_csv.column("last_control_sender");
+  std::size_t armed = 0;
   for (std::size_t i = 0; i < status_csv.rows(); ++i) {
     ASSERT_NE(status_csv.integer(i, arming), pf::msg::ARMING_KILLED) << "row " << i;
+    if (status_csv.integer(i, arming) != pf::msg::ARMING_ARMED) continue;
+    ++armed;
+    EXPECT_EQ(status_csv.text(i, sender), "pf-launch") << "row " << i << ": the vehicle obeyed someone else";
   }
-  expect_only_the_launchers_arm(pf::report::CsvTable::load((log / "pf_vehicle_control.csv").string()));
+  EXPECT_GT(armed, 50u) << "the recorder holds no armed flight";
+  // The vehicle's own statuses say whom it obeyed; the ARM itself may miss this recorder (the
+  // secure handshakes of three hosts at once can outlast the arm tool here).
+  expect_only_the_launchers_arm(pf::report::CsvTable::load((log / "pf_vehicle_control.csv").string()), false);
   const Hover h = analyse(log);
   ASSERT_GT(h.samples, 1000u) << "the secure recorder on the ground station heard the vehicle's truth";
   EXPECT_LT(h.settled_p95_m, kHoverLimitM);
