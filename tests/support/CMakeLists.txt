@@ -4,4 +4,4 @@ target_include_directories(pf_test_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pf_test_files PRIVATE
   PF_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   PF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(pf_test_files PRIVATE pf_warnings)
+target_link_libraries(pf_test_files PUBLIC GTest::gtest PRIVATE pf_warnings)
