@@ -1,4 +1,5 @@
 add_subdirectory(unit)
+add_subdirectory(hot_path)
 add_subdirectory(vehicle_ctl)
 add_subdirectory(dds)
 add_subdirectory(launcher)

@@ -236,13 +236,18 @@ void Vehicle::set_reason_locked(const std::string& reason, const std::string& ki
 }
 
 VehicleStatus Vehicle::status(uint64_t now_ns) const {
+  VehicleStatus s;
+  fill_status(s, now_ns);
+  return s;
+}
+
+void Vehicle::fill_status(VehicleStatus& s, uint64_t now_ns) const {
   std::lock_guard lock(mutex_);
-  VehicleStatus s = status_;
+  s = status_;
   s.command_fresh =
       have_seen_ && !(now_ns > last_seen_stamp_ns_ && now_ns - last_seen_stamp_ns_ > timeout_ns_);
   s.armable = status_.arming != Arming::Armed && armable_locked(now_ns, &s.not_armable);
   if (s.arming == Arming::Armed) s.not_armable.clear();
-  return s;
 }
 
 Arming Vehicle::arming() const {

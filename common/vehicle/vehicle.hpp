@@ -95,6 +95,9 @@ class Vehicle {
   void deadline_missed(uint64_t now_ns);
 
   VehicleStatus status(uint64_t now_ns) const;
+  // The same into `out`, whose strings keep their capacity: a loop that reads the status every
+  // step allocates nothing once its buffer has held the longest reason.
+  void fill_status(VehicleStatus& out, uint64_t now_ns) const;
   bool armable(uint64_t now_ns, std::string* why) const;
   Arming arming() const;
   const SafetyConfig& safety() const { return config_; }

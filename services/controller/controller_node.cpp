@@ -137,7 +137,9 @@ void ControllerNode::handle_setpoint(const pf::msg::Setpoint& s, uint64_t now_ns
           core_.reference().position.z());
     }
   } else {
-    mux_.offer(s.source().to_string(), s.priority(), s.released(), r, now_ns);
+    // Into a kept buffer: to_string() would allocate per set-point for a long source name.
+    setpoint_source_.assign(s.source().c_str(), s.source().size());
+    mux_.offer(setpoint_source_, s.priority(), s.released(), r, now_ns);
   }
   apply_setpoint_mux(now_ns);
   on_mode_change(now_ns);
@@ -176,8 +178,9 @@ void ControllerNode::publish_status(uint64_t stamp_ns, uint64_t now_ns) {
   st.setpoints_rejected(core_.setpoints_rejected());
   st.inputs_fresh(core_.inputs_fresh(now_ns));
   st.pose_late(core_.pose_late());
-  st.mode_reason(core_.mode_reason().substr(0, 160));
-  st.setpoint_source(mux_.owner().substr(0, 32));
+  // fixed_string cuts to the IDL bound in place (a substr would allocate per status).
+  st.mode_reason(core_.mode_reason());
+  st.setpoint_source(mux_.owner());
   const auto& reference = core_.reference();
   st.reference_position(service::to_array(reference.position));
   st.reference_velocity(service::to_array(reference.velocity));

@@ -84,6 +84,7 @@ class ControllerNode {
   SetpointMux mux_;
   uint64_t mux_applied_version_ = 0;
   std::optional<std::string> mux_owner_logged_;
+  std::string setpoint_source_;  // handle_setpoint's, the sample's source name
   dds::HealthPublisher& health_;
   service::InlineDispatch dispatch_;
   dds::Writer<pf::msg::ActuatorCommand> command_writer_;

@@ -29,8 +29,8 @@ uint64_t SetpointMux::owner_received_ns() const {
   return it == claims_.end() ? 0 : it->second.received_ns;
 }
 
-std::optional<std::string> SetpointMux::choose_owner(uint64_t now_ns) const {
-  std::string best;
+const std::string* SetpointMux::choose_owner(uint64_t now_ns) const {
+  const std::string* best = nullptr;
   int best_priority = -1;
   for (const auto& [source, claim] : claims_) {
     const bool fresh = now_ns < claim.received_ns || now_ns - claim.received_ns <= freshness_ns_;
@@ -38,12 +38,12 @@ std::optional<std::string> SetpointMux::choose_owner(uint64_t now_ns) const {
     // A tie keeps the owner it has: two equal sources must not take turns.
     if (claim.priority > best_priority ||
         (claim.priority == best_priority && has_owner_ && source == owner_)) {
-      best = source;
+      best = &source;
       best_priority = claim.priority;
     }
   }
   // Nobody claims any more: the last set-point holds (the controller's own timeout judges it).
-  if (best_priority < 0) return has_owner_ ? std::optional<std::string>(owner_) : std::nullopt;
+  if (best_priority < 0) return has_owner_ ? &owner_ : nullptr;
   return best;
 }
 

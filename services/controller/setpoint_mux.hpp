@@ -45,7 +45,9 @@ class SetpointMux {
     control::Reference reference;
     uint64_t received_ns = 0;
   };
-  std::optional<std::string> choose_owner(uint64_t now_ns) const;
+  // The owner at now_ns (a key of claims_, or owner_), nullptr before any claim: a pointer, since
+  // a copy of the name would allocate per pose for a name past the small-string buffer.
+  const std::string* choose_owner(uint64_t now_ns) const;
   void slew(const control::Reference& target, double dt);
 
   HandoverLimits limits_;

@@ -1,7 +1,6 @@
 #pragma once
 // The `sim` backend: a seeded measurement model over the plant's truth topic. In lockstep it is a
 // lockstep sensor: it answers every sensing phase with how many poses it has published.
-#include <deque>
 #include <optional>
 #include <variant>
 #include <vector>
@@ -9,6 +8,7 @@
 #include "dds/app.hpp"
 #include "mocap/mocap_backend.hpp"
 #include "mocap/mocap_config.hpp"
+#include "sim/delay_line.hpp"
 #include "sim/frame_nap.hpp"
 #include "sim/frame_schedule.hpp"
 #include "sim/measurement.hpp"
@@ -54,7 +54,7 @@ class SimBackend final : public MocapBackend {
   dds::Reader<pf::msg::SimTruth> truth_reader_;
   dds::Reader<pf::msg::LockstepClock> clock_reader_;
   dds::Writer<pf::msg::LockstepAck> ack_writer_;
-  std::deque<pf::msg::SimTruth> history_;  // for latency: the truth samples not yet reported
+  sim::DelayLine<pf::msg::SimTruth> history_;  // for latency: the truth samples not yet reported
   uint64_t last_truth_step_ = UINT64_MAX;
   uint64_t frame_ = 0;
   sim::FrameSchedule frames_;

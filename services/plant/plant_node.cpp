@@ -188,7 +188,9 @@ Eigen::Vector3d PlantNode::specific_force_body(uint64_t step, const sim::RigidBo
 }
 
 void PlantNode::publish_status(uint64_t now_ns, bool force) {
-  const vehicle::VehicleStatus s = vehicle_.status(now_ns);
+  // Read every step: into a buffer kept across steps, so the reason's copy allocates nothing.
+  vehicle_.fill_status(status_buffer_, now_ns);
+  const vehicle::VehicleStatus& s = status_buffer_;
   const uint64_t period_ns = static_cast<uint64_t>(config_.status_period_s * 1e9);
   const bool due = force || s.version != last_status_version_ || now_ns >= last_status_ns_ + period_ns;
   if (!due) return;

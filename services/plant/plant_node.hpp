@@ -125,6 +125,7 @@ class PlantNode {
   uint64_t imu_published_ = 0;
   uint64_t commands_for_steps_ = 0;  // lockstep: commands received for earlier steps
   uint64_t statuses_published_ = 0;
+  vehicle::VehicleStatus status_buffer_;  // publish_status's, on the vehicle loop
   uint64_t last_status_version_ = UINT64_MAX;
   uint64_t last_status_ns_ = 0;
   vehicle::Arming last_arming_ = vehicle::Arming::Disarmed;

@@ -17,10 +17,11 @@ pf::msg::VehicleStatus to_status_message(const vehicle::VehicleStatus& s, uint32
   m.commands_clamped(s.commands_clamped);
   m.deadline_misses(s.deadline_misses);
   m.stale_cuts(s.stale_cuts);
-  // Cut to the IDL bounds: a longer string would make the whole sample fail to serialise.
-  m.last_control_sender(s.last_control_sender.substr(0, 64));
-  m.reason(s.reason.substr(0, 160));
-  m.not_armable(s.not_armable.substr(0, 160));
+  // fixed_string cuts each to its IDL bound, in place: no substr, which would allocate on the
+  // vehicle's loop for every reason longer than the small-string buffer.
+  m.last_control_sender(s.last_control_sender);
+  m.reason(s.reason);
+  m.not_armable(s.not_armable);
   return m;
 }
 
