@@ -20,3 +20,8 @@ target_link_libraries(pf_dds_tests PRIVATE pf_app pf_dds pf_fuzz_rtps GTest::gte
 gtest_discover_tests(pf_dds_tests
   DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS dds TIMEOUT 120)
+
+# Its own program: pf_test_allocation_counter replaces the global operator new (domain 138).
+add_executable(pf_dds_hot_path_tests main.cpp dds_test_support.cpp dds_hot_path_test.cpp)
+target_link_libraries(pf_dds_hot_path_tests PRIVATE pf_app pf_dds pf_test_allocation_counter GTest::gtest pf_warnings)
+gtest_discover_tests(pf_dds_hot_path_tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS dds TIMEOUT 120)

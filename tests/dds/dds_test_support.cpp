@@ -39,8 +39,8 @@ std::set<std::uint32_t>& claimed_in_this_process() {
 }  // namespace
 
 std::uint32_t DdsTest::claim_domain(std::uint32_t domain) {
-  // 100..119, and 129 once those ran out; other suites own the domains in between.
-  EXPECT_TRUE((domain >= 100u && domain <= 119u) || domain == 129u) << "domain " << domain;
+  // 100..119, then 129 and 138 once those ran out; other suites own the domains in between.
+  EXPECT_TRUE((domain >= 100u && domain <= 119u) || domain == 129u || domain == 138u) << "domain " << domain;
   EXPECT_TRUE(claimed_in_this_process().insert(domain).second)
       << "domain " << domain << " is used by two tests";
   if (domains_.empty()) shm_before_ = shm_entries();

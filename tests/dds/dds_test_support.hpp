@@ -20,7 +20,7 @@ inline constexpr std::chrono::seconds kGuard{30};
 
 class DdsTest : public ::testing::Test {
  protected:
-  // Every test uses its own domain in 100..119 or 129 (ctest runs tests in parallel, and the domain
+  // Every test uses its own domain in 100..119, 129 or 138 (ctest runs tests in parallel, and the domain
   // separates UDP ports and SHM names). Call before creating participants.
   std::uint32_t claim_domain(std::uint32_t domain);
   void TearDown() override;

@@ -1,6 +1,6 @@
 # Multi-process tests: they start the real binaries (through pf-launch, which stops only what it
 # started, by PID) and assert on what the logger recorded, never on timing. Each test has its own
-# DDS domain (120..139) so ctest may run them in parallel.
+# DDS domain (120..137) so ctest may run them in parallel.
 add_executable(pf_stack_tests stack_harness.cpp lockstep_test.cpp startup_order_test.cpp realtime_test.cpp
                               bad_input_test.cpp locator_test.cpp late_join_test.cpp)
 target_link_libraries(pf_stack_tests PRIVATE pf_flight_log pf_test_files pf_app GTest::gtest_main nlohmann_json::nlohmann_json pf_warnings)
