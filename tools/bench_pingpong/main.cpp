@@ -3,12 +3,15 @@
 // ActuatorCommand on pf/vehicle/command, and the time from write to answer is measured here on one
 // steady clock. The topics, their QoS profiles and the participant profile are the stack's own
 // (lockstep: reliable over shared memory; realtime: its realtime QoS over UDPv4 127.0.0.1), so the
-// result is what DDS itself costs a step of pf-plant and pf-controller.
+// result is what DDS itself costs a step of pf-plant and pf-controller. With --listener a third
+// process (itself, --listen) reads both topics as the stack's recorder does (its QoS, its
+// participant profile) and does nothing else: what the recorder's readers alone cost the loop.
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
@@ -18,6 +21,8 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "dds/app.hpp"
 
@@ -33,9 +38,14 @@ QosSet parse_qos(const std::string& name) {
 }
 
 // The controller's side: every IMU sample is answered at once with the command it would send.
-int pong(uint32_t domain, QosSet qos) {
+// Its IMU reader comes only once `readers` readers match its command writer, so the measuring
+// side, which waits for its IMU readers, starts when every reader of both topics is there.
+int pong(uint32_t domain, QosSet qos, int readers) {
   pf::dds::Participant participant(domain, "pf-bench-pong", pf::dds::participant_profile_for(qos));
   auto writer = participant.make_writer<pf::msg::ActuatorCommandPubSubType>(pf::dds::kCommand, qos);
+  if (!writer.wait_for_matched(readers, std::chrono::seconds(20)))
+    throw std::runtime_error("pong: " + std::to_string(readers) +
+                             " command reader(s) did not match within 20 s");
   pf::msg::ActuatorCommand answer;
   answer.vehicle_id(kVehicle);
   auto reader = participant.make_reader<pf::msg::ImuStatePubSubType>(
@@ -52,6 +62,46 @@ int pong(uint32_t domain, QosSet qos) {
   return 0;
 }
 
+// The recorder's readers of both topics, and nothing done with the samples but counting them.
+int listen(uint32_t domain, QosSet qos) {
+  const QosSet as_recorder = qos == QosSet::Realtime ? QosSet::RealtimeRecorder : qos;
+  pf::dds::Participant participant(domain, "pf-bench-listener",
+                                   pf::dds::participant_profile_for(as_recorder));
+  std::atomic<uint64_t> heard{0};
+  auto imu = participant.make_reader<pf::msg::ImuStatePubSubType>(
+      pf::dds::kImu, [&](const pf::msg::ImuState&) { heard.fetch_add(1, std::memory_order_relaxed); },
+      as_recorder);
+  auto command = participant.make_reader<pf::msg::ActuatorCommandPubSubType>(
+      pf::dds::kCommand,
+      [&](const pf::msg::ActuatorCommand&) { heard.fetch_add(1, std::memory_order_relaxed); }, as_recorder);
+  while (!pf::dds::StopSignal::wait_for(std::chrono::milliseconds(100))) {
+  }
+  return heard.load() > 0 ? 0 : 1;
+}
+
+// Starts this program again with `args` (a child of this process, stopped by its PID only).
+pid_t start_self(const std::vector<std::string>& args) {
+  std::vector<char*> argv{const_cast<char*>("pf-bench-pingpong")};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t child = fork();
+  if (child < 0) throw std::runtime_error("fork failed");
+  if (child == 0) {
+    execv("/proc/self/exe", argv.data());
+    _exit(127);
+  }
+  return child;
+}
+
+// Its exit status (-1 if it did not exit on its own terms).
+int stop(pid_t child) {
+  if (child <= 0) return 0;
+  kill(child, SIGTERM);
+  int status = 0;
+  if (waitpid(child, &status, 0) != child || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -65,22 +115,19 @@ struct Inbox {
 };
 
 int ping(uint32_t domain, QosSet qos, const std::string& qos_name, int count, int warmup, double timeout_s,
-         const std::string& json_path) {
-  // The child is started by this process and stopped by its PID, nothing else.
-  const pid_t child = fork();
-  if (child < 0) throw std::runtime_error("fork failed");
-  if (child == 0) {
-    const std::string domain_text = std::to_string(domain);
-    execl("/proc/self/exe", "pf-bench-pingpong", "--pong", "--domain", domain_text.c_str(), "--qos",
-          qos_name.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  auto stop_child = [child] {
-    kill(child, SIGTERM);
-    int status = 0;
-    waitpid(child, &status, 0);
+         bool listener, const std::string& json_path) {
+  // The children are started by this process and stopped by their PIDs, nothing else.
+  const std::string domain_text = std::to_string(domain);
+  const int readers = listener ? 2 : 1;
+  pid_t listener_child = -1;
+  const pid_t child = start_self(
+      {"--pong", "--domain", domain_text, "--qos", qos_name, "--readers", std::to_string(readers)});
+  auto stop_child = [&] {
+    stop(child);
+    stop(listener_child);
   };
   try {
+    if (listener) listener_child = start_self({"--listen", "--domain", domain_text, "--qos", qos_name});
     pf::dds::Participant participant(domain, "pf-bench-ping", pf::dds::participant_profile_for(qos));
     Inbox inbox;
     auto reader = participant.make_reader<pf::msg::ActuatorCommandPubSubType>(
@@ -94,9 +141,10 @@ int ping(uint32_t domain, QosSet qos, const std::string& qos_name, int count, in
         },
         qos);
     auto writer = participant.make_writer<pf::msg::ImuStatePubSubType>(pf::dds::kImu, qos);
-    if (!writer.wait_for_matched(1, std::chrono::seconds(20)) ||
+    if (!writer.wait_for_matched(readers, std::chrono::seconds(20)) ||
         !reader.wait_for_matched(1, std::chrono::seconds(20)))
-      throw std::runtime_error("the pong process did not match within 20 s");
+      throw std::runtime_error(listener ? "the pong and listener processes did not match within 20 s"
+                                        : "the pong process did not match within 20 s");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let discovery settle on both sides
     pf::msg::ImuState imu;
     imu.vehicle_id(kVehicle);
@@ -119,12 +167,17 @@ int ping(uint32_t domain, QosSet qos, const std::string& qos_name, int count, in
       }
       if (i >= warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(back - sent).count());
     }
-    stop_child();
+    stop(child);
+    const int listener_status = stop(std::exchange(listener_child, -1));
+    if (listener && listener_status != 0)
+      throw std::runtime_error("the listener process heard nothing (exit status " +
+                               std::to_string(listener_status) + ")");
     const nlohmann::json result = {
         {"benchmark", "dds-pingpong"},
         {"qos", qos_name},
         {"participant_profile", pf::dds::participant_profile_for(qos)},
         {"topics", {pf::dds::kImu, pf::dds::kCommand}},
+        {"listener", listener},
         {"round_trips", rtt_us.size()},
         {"lost", lost},
         {"p50_us", percentile(rtt_us, 0.5)},
@@ -133,10 +186,12 @@ int ping(uint32_t domain, QosSet qos, const std::string& qos_name, int count, in
         {"p999_us", percentile(rtt_us, 0.999)},
         {"max_us", rtt_us.empty() ? NAN : *std::max_element(rtt_us.begin(), rtt_us.end())},
     };
-    std::printf("ping-pong (%s QoS, %s): %zu round trips, p50 %.1f us, p99 %.1f us, max %.1f us, %llu lost\n",
-                qos_name.c_str(), pf::dds::participant_profile_for(qos), rtt_us.size(),
-                result["p50_us"].get<double>(), result["p99_us"].get<double>(),
-                result["max_us"].get<double>(), static_cast<unsigned long long>(lost));
+    std::printf(
+        "ping-pong (%s QoS, %s%s): %zu round trips, p50 %.1f us, p99 %.1f us, max %.1f us, %llu lost\n",
+        qos_name.c_str(), pf::dds::participant_profile_for(qos),
+        listener ? ", a recorder's readers listening" : "", rtt_us.size(), result["p50_us"].get<double>(),
+        result["p99_us"].get<double>(), result["max_us"].get<double>(),
+        static_cast<unsigned long long>(lost));
     if (!json_path.empty()) {
       std::ofstream out(json_path);
       if (!out) throw std::runtime_error("cannot write " + json_path);
@@ -163,7 +218,8 @@ int main(int argc, char** argv) {
   int warmup = 500;
   double timeout_s = 1.0;
   std::string json_path;
-  bool is_pong = false;
+  bool is_pong = false, is_listener = false, listener = false;
+  int readers = 1;
   app.add_option("--domain", domain, "DDS domain, 0..232 (use one nothing else is on)")
       ->check(CLI::Range(0, 232));
   app.add_option("--qos", qos_name,
@@ -173,11 +229,19 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "seconds to wait for one answer before counting it lost")
       ->check(CLI::PositiveNumber);
   app.add_option("--json", json_path, "also write the result as JSON to this file");
+  app.add_flag("--listener", listener,
+               "a third process reads both topics as the stack's recorder does (its QoS and participant "
+               "profile): the round trip with a recorder's readers matched");
   app.add_flag("--pong", is_pong, "run the answering side (started by the measuring side)")->group("");
+  app.add_option("--readers", readers, "command readers the answering side waits for")->group("");
+  app.add_flag("--listen", is_listener, "run the listening side (started by the measuring side)")->group("");
   CLI11_PARSE(app, argc, argv);
-  return pf::dds::guarded_main(is_pong ? "pf-bench-pong" : "pf-bench-pingpong", [&] {
-    pf::dds::setup_logging(is_pong ? "pf-bench-pong" : "pf-bench-pingpong", "warn");
+  const char* name = is_pong ? "pf-bench-pong" : is_listener ? "pf-bench-listener" : "pf-bench-pingpong";
+  return pf::dds::guarded_main(name, [&] {
+    pf::dds::setup_logging(name, "warn");
     const QosSet qos = parse_qos(qos_name);
-    return is_pong ? pong(domain, qos) : ping(domain, qos, qos_name, count, warmup, timeout_s, json_path);
+    if (is_pong) return pong(domain, qos, readers);
+    if (is_listener) return listen(domain, qos);
+    return ping(domain, qos, qos_name, count, warmup, timeout_s, listener, json_path);
   });
 }
