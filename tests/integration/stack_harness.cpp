@@ -42,7 +42,9 @@ CommandResult launch(const std::string& launch_file, const std::filesystem::path
   std::string cmd = quote(bin("pf-launch")) + " " + quote(launch_file) + " --root " + quote(source_root()) + " --run-dir " +
                     quote(run_dir.string()) + " --domain " + std::to_string(domain);
   for (const auto& v : vars) cmd += " --var " + quote(v);
-  return run(cmd, (run_dir.parent_path() / (run_dir.filename().string() + ".launch.err")).string());
+  const auto err = run_dir.parent_path() / (run_dir.filename().string() + ".launch.err");
+  remove_when_passed(err);  // beside the run: outside any fresh_dir when the run is one
+  return run(cmd, err.string());
 }
 
 }  // namespace pf::test

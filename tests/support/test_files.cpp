@@ -58,6 +58,8 @@ std::filesystem::path fresh_dir(const std::string& name) {
   return dir;
 }
 
+void remove_when_passed(const std::filesystem::path& path) { ScratchDirectories::instance().add(path); }
+
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
