@@ -34,13 +34,14 @@ nlohmann::json last_json_line(const std::string& out) {
   const auto end = out.find_last_not_of('\n');
   if (end == std::string::npos) throw std::runtime_error("no output");
   const auto start = out.rfind('\n', end);
-  return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1, end + 1 - (start == std::string::npos ? 0 : start + 1)));
+  return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1,
+                                          end + 1 - (start == std::string::npos ? 0 : start + 1)));
 }
 
 CommandResult launch(const std::string& launch_file, const std::filesystem::path& run_dir, int domain,
                      const std::vector<std::string>& vars) {
-  std::string cmd = quote(bin("pf-launch")) + " " + quote(launch_file) + " --root " + quote(source_root()) + " --run-dir " +
-                    quote(run_dir.string()) + " --domain " + std::to_string(domain);
+  std::string cmd = quote(bin("pf-launch")) + " " + quote(launch_file) + " --root " + quote(source_root()) +
+                    " --run-dir " + quote(run_dir.string()) + " --domain " + std::to_string(domain);
   for (const auto& v : vars) cmd += " --var " + quote(v);
   const auto err = run_dir.parent_path() / (run_dir.filename().string() + ".launch.err");
   remove_when_passed(err);  // beside the run: outside any fresh_dir when the run is one
